@@ -1,0 +1,17 @@
+# Removes ATLAS libraries from the link interface of the imported Ceres target.
+# Shared with the installed package config so consumers get the same fix.
+function(ssf_drop_atlas_from_ceres)
+  foreach(target Ceres::ceres ceres)
+    if(TARGET ${target})
+      get_target_property(aliased ${target} ALIASED_TARGET)
+      if(aliased)
+        set(target ${aliased})
+      endif()
+      get_target_property(libs ${target} INTERFACE_LINK_LIBRARIES)
+      if(libs)
+        list(FILTER libs EXCLUDE REGEX "libf77blas|libatlas")
+        set_target_properties(${target} PROPERTIES INTERFACE_LINK_LIBRARIES "${libs}")
+      endif()
+    endif()
+  endforeach()
+endfunction()

@@ -1,0 +1,9 @@
+# ssf::estimator — the library users link: geometry, sensor models, calibration,
+# and (later) propagation, MSCKF, the sliding-window problem and the runner.
+ssf_add_library(NAME estimator
+  SOURCES
+    src/input_error.cpp
+    src/so3.cpp
+    src/se3.cpp
+
+  LINK_PUBLIC Eigen3::Eigen)

@@ -1,0 +1,26 @@
+include(GoogleTest)
+find_package(GTest REQUIRED)
+
+# Small helpers every suite shares (where the real data lives, temp folders).
+add_library(ssf_test_support INTERFACE)
+target_include_directories(ssf_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(ssf_test_support INTERFACE
+  SSF_SHARED_DATA_DIR="${SSF_SHARED_DATA_DIR}"
+  SSF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SSF_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# ssf_add_gtest(NAME name SOURCES ... LINK ... [LABELS ...])
+function(ssf_add_gtest)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LINK;LABELS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LINK} ssf_test_support GTest::gtest_main GTest::gmock ssf_warnings)
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+add_subdirectory(estimator)
+add_subdirectory(datasets)
+add_subdirectory(tools)
+if(SSF_WITH_TORCH)
+  add_subdirectory(blas)
+endif()
+add_subdirectory(package)

@@ -1,0 +1,18 @@
+#pragma once
+// Each subcommand adds itself to the CLI11 app and returns the handler main()
+// runs when it was chosen. Handlers return the exit code and may throw
+// ssf::InputError (main prints it and exits with 2).
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace ssf::cli {
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command registerInspect(CLI::App& app);
+
+}  // namespace ssf::cli
