@@ -5,5 +5,6 @@ ssf_add_library(NAME estimator
     src/input_error.cpp
     src/so3.cpp
     src/se3.cpp
+    src/camera.cpp
 
   LINK_PUBLIC Eigen3::Eigen)

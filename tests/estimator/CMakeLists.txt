@@ -1,1 +1,16 @@
-# estimator tests
+# estimator tests: geometry (SO3/SE3), camera models, IMU noise model.
+ssf_add_gtest(NAME estimator_lie_group_test
+  SOURCES so3_test.cpp se3_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)
+
+# OpenCV serves as an independent reference implementation of the camera models.
+ssf_add_gtest(NAME estimator_camera_test
+  SOURCES camera_test.cpp
+  LINK ssf::estimator opencv_core opencv_calib3d
+  LABELS estimator unit)
+
+ssf_add_gtest(NAME estimator_imu_test
+  SOURCES imu_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)

@@ -5,9 +5,19 @@
 //           (one time in seconds per line) or the frame index at 10 Hz when absent.
 //  - EuRoC CSV: "#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z[,...]" (quaternion w first);
 //           state_groundtruth_estimate0/data.csv reads as one.
+//
+// Reading is strict: every problem is an InputError naming file, line and field.
+// Quaternions must be unit to within kQuaternionNormTolerance (then they are
+// normalized); a larger deviation is an error, since it means a wrong column order
+// or a corrupt file rather than rounding. KITTI rotation blocks must be orthonormal
+// to within the same tolerance (then re-orthonormalized). Times are parsed from
+// their decimal text straight to integer nanoseconds, so "1403636579.763555527"
+// keeps every digit; writers print times the same way and every double with the
+// shortest text that reads back to the same value.
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ssf/estimator/se3.h"
@@ -23,6 +33,19 @@ struct StampedPose {
 using Trajectory = std::vector<StampedPose>;
 
 enum class TrajectoryFormat { kTum, kKitti, kEurocCsv };
+
+/// Largest accepted | |q| - 1 | for a quaternion (or ||R^T R - I||_max for a KITTI
+/// rotation block) before it is an error; smaller deviations are normalized away.
+constexpr double kQuaternionNormTolerance = 1e-3;
+
+/// Exact decimal seconds ("12.5", "1403636579.763555527", "1.042283e-01") to ns,
+/// rounded half away from zero at the nanosecond; nullopt when the text is not a
+/// plain decimal number or does not fit in int64 nanoseconds.
+std::optional<TimestampNs> parseSecondsAsNs(std::string_view text);
+/// ns -> "s.fffffffff" (always 9 decimals, exact; "-" for negative times).
+std::string formatNsAsSeconds(TimestampNs t_ns);
+/// "tum" | "kitti" | "euroc" for the format.
+std::string toString(TrajectoryFormat format);
 
 /// "tum" | "kitti" | "euroc"; nullopt otherwise.
 std::optional<TrajectoryFormat> trajectoryFormatFromString(const std::string& name);

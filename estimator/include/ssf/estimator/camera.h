@@ -27,13 +27,16 @@ struct CameraIntrinsics {
   DistortionModel distortion = DistortionModel::kNone;
   std::vector<double> coeffs;       ///< radtan: k1 k2 p1 p2; equidistant: k1 k2 k3 k4; none: empty
 
-  /// Same camera at another resolution (intrinsics scaled; distortion unchanged).
+  /// Same camera at another resolution (intrinsics scaled; distortion unchanged):
+  /// fx' = fx s_x, cx' = (cx + 0.5) s_x - 0.5 with s_x = new_width / width (y likewise).
+  /// Throws std::invalid_argument for non-positive sizes.
   CameraIntrinsics scaled(int new_width, int new_height) const;
 };
 
 class CameraModel {
  public:
-  /// Throws std::invalid_argument when the coefficient count does not match the model.
+  /// Throws std::invalid_argument when the coefficient count does not match the model,
+  /// or the size, focal lengths (must be > 0) or principal point are not valid.
   explicit CameraModel(CameraIntrinsics intrinsics);
 
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }
@@ -49,11 +52,14 @@ class CameraModel {
   /// Normalized undistorted -> normalized distorted; J (optional) is the 2x2 Jacobian.
   Eigen::Vector2d distort(const Eigen::Vector2d& xn, Eigen::Matrix2d* J = nullptr) const;
   /// Inverse of distort (Gauss-Newton on distort; exact to ~1e-12 inside the image).
+  /// Equidistant: valid for incidence angles below 90 deg (the bearing has z = 1).
   Eigen::Vector2d undistort(const Eigen::Vector2d& xd) const;
 
   /// Distorted pixel -> pixel of the ideal (undistorted) pinhole with the same fx, fy, cx, cy.
   Eigen::Vector2d undistortPixel(const Eigen::Vector2d& uv) const;
 
+  /// True when uv lies on the image area [-0.5, w-0.5) x [-0.5, h-0.5) (pixel centres at
+  /// integers) shrunk by border_px on every side.
   bool isInside(const Eigen::Vector2d& uv, double border_px = 0.0) const;
 
  private:

@@ -1,0 +1,27 @@
+# cmake -P script: install, build the outside consumer, run it.
+file(REMOVE_RECURSE ${SSF_SCRATCH})
+set(prefix ${SSF_SCRATCH}/prefix)
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${SSF_BUILD_DIR} --prefix ${prefix}
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "install failed (${rc})")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SSF_CONSUMER_SOURCE} -B ${SSF_SCRATCH}/build
+                        -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "configuring the consumer against the installed package failed (${rc})")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${SSF_SCRATCH}/build RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "building the consumer failed (${rc})")
+endif()
+set(args)
+if(EXISTS ${SSF_EUROC_EXCERPT})
+  set(args ${SSF_EUROC_EXCERPT})
+endif()
+execute_process(COMMAND ${SSF_SCRATCH}/build/ssf_consumer ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+message("${out}")
+if(NOT rc EQUAL 0 OR NOT out MATCHES "projected to 319.5 239.5")
+  message(FATAL_ERROR "the consumer failed (${rc})")
+endif()
