@@ -6,5 +6,10 @@ ssf_add_library(NAME estimator
     src/so3.cpp
     src/se3.cpp
     src/camera.cpp
+    src/imu_state.cpp
+    src/imu_propagation.cpp
+    src/static_initializer.cpp
+    src/dead_reckoning.cpp
+    src/runner.cpp
 
   LINK_PUBLIC Eigen3::Eigen)

@@ -6,6 +6,24 @@ namespace ssf::so3 {
 namespace {
 // Below this angle the closed forms lose precision; Taylor series take over.
 constexpr double kSmallAngle = 1e-5;
+// The Jacobians' coefficients cancel more strongly (1 - cos, theta - sin), so their series
+// run up to this angle; the terms kept leave a truncation error below 1e-18.
+constexpr double kJacobianSeriesAngle = 1e-3;
+
+// Jl(phi) = I + a W + b W^2 with W = hat(phi):
+//   a = (1 - cos t) / t^2 = 1/2 - t^2/24 + t^4/720 - ...
+//   b = (t - sin t) / t^3 = 1/6 - t^2/120 + t^4/5040 - ...
+void leftJacobianCoefficients(double theta, double* a, double* b) {
+  const double t2 = theta * theta;
+  if (theta < kJacobianSeriesAngle) {
+    *a = 0.5 - t2 / 24.0 + t2 * t2 / 720.0;
+    *b = 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0;
+    return;
+  }
+  const double s_half = std::sin(0.5 * theta);
+  *a = 2.0 * s_half * s_half / t2;  // 1 - cos t = 2 sin^2(t/2), without cancellation
+  *b = (theta - std::sin(theta)) / (t2 * theta);
+}
 }  // namespace
 
 Eigen::Matrix3d hat(const Eigen::Vector3d& v) {
@@ -22,6 +40,7 @@ Eigen::Quaterniond expQuat(const Eigen::Vector3d& phi) {
   // sin(theta/2)/theta with its Taylor series near zero.
   const double k = theta < kSmallAngle ? 0.5 - theta * theta / 48.0 : std::sin(half) / theta;
   Eigen::Quaterniond q(std::cos(half), k * phi.x(), k * phi.y(), k * phi.z());
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // |phi| > pi: same rotation, w >= 0 as documented
   return q.normalized();
 }
 
@@ -45,25 +64,25 @@ Eigen::Matrix3d rightJacobian(const Eigen::Vector3d& phi) { return leftJacobian(
 Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& phi) { return leftJacobianInverse(-phi); }
 
 Eigen::Matrix3d leftJacobian(const Eigen::Vector3d& phi) {
-  const double theta = phi.norm();
+  double a = 0.0, b = 0.0;
+  leftJacobianCoefficients(phi.norm(), &a, &b);
   const Eigen::Matrix3d W = hat(phi);
-  if (theta < kSmallAngle) {
-    return Eigen::Matrix3d::Identity() + 0.5 * W + W * W / 6.0;
-  }
-  const double t2 = theta * theta;
-  return Eigen::Matrix3d::Identity() + (1.0 - std::cos(theta)) / t2 * W + (theta - std::sin(theta)) / (t2 * theta) * W * W;
+  return Eigen::Matrix3d::Identity() + a * W + b * W * W;
 }
 
+// Jl^-1(phi) = I - W/2 + k W^2 with k = (1 - (t/2) cot(t/2)) / t^2 = 1/12 + t^2/720 + t^4/30240 + ...
+// (singular only at t = 2 pi).
 Eigen::Matrix3d leftJacobianInverse(const Eigen::Vector3d& phi) {
   const double theta = phi.norm();
-  const Eigen::Matrix3d W = hat(phi);
-  if (theta < kSmallAngle) {
-    return Eigen::Matrix3d::Identity() - 0.5 * W + W * W / 12.0;
-  }
   const double t2 = theta * theta;
-  const double half = 0.5 * theta;
-  // (1/theta^2) (1 - (theta/2) cot(theta/2)); singular only at theta = 2 pi.
-  const double k = (1.0 - half * std::cos(half) / std::sin(half)) / t2;
+  double k = 0.0;
+  if (theta < kJacobianSeriesAngle) {
+    k = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0;
+  } else {
+    const double half = 0.5 * theta;
+    k = (1.0 - half * std::cos(half) / std::sin(half)) / t2;
+  }
+  const Eigen::Matrix3d W = hat(phi);
   return Eigen::Matrix3d::Identity() - 0.5 * W + k * W * W;
 }
 

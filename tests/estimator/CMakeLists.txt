@@ -14,3 +14,18 @@ ssf_add_gtest(NAME estimator_imu_test
   SOURCES imu_test.cpp
   LINK ssf::estimator
   LABELS estimator unit)
+
+ssf_add_gtest(NAME estimator_imu_propagation_test
+  SOURCES imu_propagation_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)
+
+ssf_add_gtest(NAME estimator_runner_test
+  SOURCES runner_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)
+
+ssf_add_gtest(NAME estimator_static_init_real_data_test
+  SOURCES static_init_real_data_test.cpp
+  LINK ssf::estimator ssf::datasets
+  LABELS estimator real_data)

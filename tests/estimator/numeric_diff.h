@@ -20,8 +20,8 @@ Eigen::Matrix<double, Rows, Cols> centralDifference(F&& f, const Eigen::Matrix<d
 /// Per-entry comparison with a tolerance; reports the entry and both values on failure.
 #define SSF_EXPECT_MATRIX_NEAR(actual, expected, tol)                                          \
   do {                                                                                         \
-    const auto& ssf_a_ = (actual);                                                             \
-    const auto& ssf_e_ = (expected);                                                           \
+    const auto ssf_a_ = (actual).eval(); /* evaluated: an expression would dangle */           \
+    const auto ssf_e_ = (expected).eval();                                                     \
     ASSERT_EQ(ssf_a_.rows(), ssf_e_.rows());                                                   \
     ASSERT_EQ(ssf_a_.cols(), ssf_e_.cols());                                                   \
     for (Eigen::Index ssf_r_ = 0; ssf_r_ < ssf_a_.rows(); ++ssf_r_)                            \

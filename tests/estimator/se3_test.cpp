@@ -70,9 +70,9 @@ TEST(Se3, RoundTripNearZeroRotation) {
       const Vector6d back = SE3::exp(xi).log();
       SSF_EXPECT_MATRIX_NEAR(back.head<3>(), xi.head<3>(), 1e-14);
       SSF_EXPECT_MATRIX_NEAR(back.tail<3>(), xi.tail<3>(), 1e-12 * theta + 1e-300);
-      // Pure translation for tiny angles: t = Jl(phi) rho ~= rho + phi x rho / 2.
+      // Tiny angles: t = Jl(phi) rho = rho + phi x rho / 2 + O(theta^2 |rho|), |rho| <= 2 sqrt(3).
       const Eigen::Vector3d t_expected = xi.head<3>() + 0.5 * xi.tail<3>().cross(xi.head<3>());
-      SSF_EXPECT_MATRIX_NEAR(SE3::exp(xi).translation(), t_expected, 1e-12 * theta + 1e-15);
+      SSF_EXPECT_MATRIX_NEAR(SE3::exp(xi).translation(), t_expected, theta * theta + 1e-15);
     }
   }
 }
@@ -131,10 +131,9 @@ TEST(Se3, FromMatrixReorthonormalizes) {
   for (int i = 0; i < 50; ++i) {
     const SE3 T = randomPose(rng);
     // M = R P with P symmetric positive definite: the nearest rotation to M is R (polar decomposition).
-    Eigen::Matrix3d S;
-    S << randomVector(rng, 1.0), randomVector(rng, 1.0), randomVector(rng, 1.0);
-    S = 0.5 * (S + S.transpose());
-    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() + 0.02 * S;
+    Eigen::Matrix3d A;
+    A << randomVector(rng, 1.0), randomVector(rng, 1.0), randomVector(rng, 1.0);
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() + 0.01 * (A + A.transpose());
     Eigen::Matrix4d M = T.matrix();
     M.topLeftCorner<3, 3>() = T.rotationMatrix() * P;
     const SE3 fixed = SE3::fromMatrix(M);

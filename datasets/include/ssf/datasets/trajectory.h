@@ -21,16 +21,10 @@
 #include <vector>
 
 #include "ssf/estimator/se3.h"
+#include "ssf/estimator/stamped_pose.h"
 #include "ssf/estimator/time.h"
 
 namespace ssf {
-
-struct StampedPose {
-  TimestampNs t_ns = 0;
-  SE3 T_W_B;  ///< pose of the tracked frame in the trajectory's world frame
-};
-
-using Trajectory = std::vector<StampedPose>;
 
 enum class TrajectoryFormat { kTum, kKitti, kEurocCsv };
 
