@@ -28,6 +28,10 @@ set(SSF_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
 
 add_subdirectory(estimator)
 add_subdirectory(datasets)
+add_subdirectory(simulator)
+add_subdirectory(degradations)
+add_subdirectory(evaluation)
+add_subdirectory(report)
 add_subdirectory(frontends)
 add_subdirectory(learned)
 add_subdirectory(tools)

@@ -1,1 +1,12 @@
 # benchmarks
+
+# Reading real EuRoC streams (datasets/). Needs ../shared/data or $SSF_SHARED_DATA.
+find_package(benchmark REQUIRED)
+add_executable(ssf_read_bench read_bench.cpp)
+target_link_libraries(ssf_read_bench PRIVATE ssf::datasets benchmark::benchmark ssf_warnings)
+target_compile_definitions(ssf_read_bench PRIVATE SSF_SHARED_DATA_DIR="${SSF_SHARED_DATA_DIR}")
+
+# KLT tracking ms per frame on real EuRoC frames at 752x480 and 256x128, one thread.
+add_executable(ssf_klt_bench klt_bench.cpp)
+target_link_libraries(ssf_klt_bench PRIVATE ssf::frontends ssf::datasets opencv_imgproc benchmark::benchmark ssf_warnings)
+target_compile_definitions(ssf_klt_bench PRIVATE SSF_SHARED_DATA_DIR="${SSF_SHARED_DATA_DIR}")

@@ -11,5 +11,11 @@ ssf_add_library(NAME estimator
     src/static_initializer.cpp
     src/dead_reckoning.cpp
     src/runner.cpp
+    src/triangulation.cpp
+    src/msckf_chi_square.cpp
+    src/msckf_state.cpp
+    src/msckf_update.cpp
+    src/msckf_health.cpp
+    src/msckf_filter.cpp
 
   LINK_PUBLIC Eigen3::Eigen)

@@ -2,6 +2,10 @@
 add_executable(ssf
   ssf/main.cpp
   ssf/progress.cpp
+  ssf/command_inspect.cpp
+  ssf/command_degrade.cpp
+  ssf/command_evaluate.cpp
 )
-target_link_libraries(ssf PRIVATE ssf::datasets CLI11::CLI11 ssf_warnings)
+target_link_libraries(ssf PRIVATE ssf::datasets CLI11::CLI11 nlohmann_json::nlohmann_json ssf_warnings)
+target_link_libraries(ssf PRIVATE ssf::evaluation ssf::report ssf::degradations)
 install(TARGETS ssf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -14,5 +14,7 @@ struct Command {
 };
 
 Command registerInspect(CLI::App& app);
+Command registerDegrade(CLI::App& app);
+Command registerEvaluate(CLI::App& app);
 
 }  // namespace ssf::cli

@@ -11,6 +11,9 @@ int main(int argc, char** argv) {
   CLI::App app{"ssf: selective sensor fusion for visual-inertial odometry"};
   app.require_subcommand(1);
   const std::vector<ssf::cli::Command> commands = {
+      ssf::cli::registerInspect(app),
+      ssf::cli::registerDegrade(app),
+      ssf::cli::registerEvaluate(app),
 
   };
 

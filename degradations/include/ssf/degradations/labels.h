@@ -44,7 +44,12 @@ struct FrameLabel {
   std::vector<AppliedDegradation> applied;  ///< empty = clean frame
 
   bool has(DegradationKind kind) const;
+  /// The entry for `kind`, or nullptr when the frame was not touched by it.
+  const AppliedDegradation* find(DegradationKind kind) const;
 };
+
+/// All kinds in declaration order (the order labels list them in).
+const std::vector<DegradationKind>& allDegradationKinds();
 
 /// Atomic write (temporary name, then rename).
 void writeLabelsCsv(const std::vector<FrameLabel>& labels, const std::filesystem::path& path);

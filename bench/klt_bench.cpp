@@ -1,0 +1,154 @@
+// KLT tracking time per frame on real EuRoC frames (V1_01_easy excerpt), one thread.
+//  - Still752:   the 752x480 frames as recorded (the platform stands still: LK + checks,
+//                little refill), 150 features.
+//  - Moving752:  the same frames shifted along a circle of 25 px radius, 4 px per frame,
+//                so tracks leave the image and cells are refilled every frame.
+//  - Still256x128 / Moving256x128: the frames downscaled to 256x128 (network input size).
+//  - Detect752:  a tracker reset before every frame: pyramid + full detection only.
+// Run: ssf_klt_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Data from $SSF_SHARED_DATA or ../shared/data; skipped with a message when absent.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "ssf/datasets/euroc.h"
+#include "ssf/frontends/klt_tracker.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::size_t kFrames = 40;
+constexpr ssf::TimestampNs kPeriodNs = 50'000'000;
+
+struct Clip {
+  ssf::CameraIntrinsics intrinsics;
+  std::vector<cv::Mat> frames;
+  std::string error;  ///< non-empty when the data could not be read
+};
+
+fs::path excerpt() {
+  const char* env = std::getenv("SSF_SHARED_DATA");
+  const fs::path data = env ? fs::path(env) : fs::path(SSF_SHARED_DATA_DIR);
+  return data / "euroc" / "V1_01_easy_excerpt";
+}
+
+const Clip& stillClip() {
+  static const Clip clip = [] {
+    Clip c;
+    try {
+      const ssf::Sequence sequence = ssf::readEurocAsl(excerpt());
+      const ssf::CameraStream& camera = sequence.cameras.at(0);
+      c.intrinsics = camera.calibration.intrinsics;
+      for (std::size_t i = 0; i < kFrames && i < camera.frames.size(); ++i) c.frames.push_back(camera.loadImage(i));
+    } catch (const std::exception& e) {
+      c.error = std::string("EuRoC excerpt not readable: ") + e.what();
+    }
+    return c;
+  }();
+  return clip;
+}
+
+// Frame k shifted by a point on a circle (radius 25 px, 4 px of arc per frame).
+Clip movingClip(const Clip& still) {
+  Clip c = still;
+  for (std::size_t k = 0; k < c.frames.size(); ++k) {
+    const double angle = 4.0 / 25.0 * static_cast<double>(k);
+    const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, 25.0 * std::cos(angle), 0, 1, 25.0 * std::sin(angle));
+    cv::warpAffine(still.frames[k], c.frames[k], M, still.frames[k].size(), cv::INTER_LINEAR, cv::BORDER_REFLECT_101);
+  }
+  return c;
+}
+
+Clip downscaled(const Clip& full, int width, int height) {
+  Clip c;
+  c.error = full.error;
+  if (!c.error.empty()) return c;
+  c.intrinsics = full.intrinsics.scaled(width, height);
+  for (const cv::Mat& f : full.frames) {
+    cv::Mat small;
+    cv::resize(f, small, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+    c.frames.push_back(small);
+  }
+  return c;
+}
+
+ssf::KltOptions options752() {
+  ssf::KltOptions o;
+  o.max_features = 150;
+  return o;
+}
+
+// Pixel sizes scaled with the image (256x128 is about a third of 752x480).
+ssf::KltOptions options256() {
+  ssf::KltOptions o;
+  o.max_features = 150;
+  o.cell_size_px = 16;
+  o.min_distance_px = 6.0;
+  o.border_px = 4;
+  o.lk_window_px = 11;
+  o.lk_pyramid_levels = 2;
+  return o;
+}
+
+void trackClip(benchmark::State& state, const Clip& clip, const ssf::KltOptions& options, bool reset_each_frame) {
+  if (!clip.error.empty() || clip.frames.empty()) {
+    state.SkipWithError(clip.error.empty() ? "no frames" : clip.error.c_str());
+    return;
+  }
+  ssf::KltTracker tracker(options, ssf::CameraModel(clip.intrinsics));
+  ssf::TimestampNs t_ns = 0;
+  std::size_t k = 0;
+  tracker.track(t_ns, clip.frames[k]);
+  double features = 0.0, detected = 0.0;
+  for (auto _ : state) {
+    k = (k + 1) % clip.frames.size();
+    t_ns += kPeriodNs;
+    if (reset_each_frame) tracker.reset();
+    const ssf::TrackedFrame frame = tracker.track(t_ns, clip.frames[k]);
+    features += static_cast<double>(frame.features.size());
+    detected += frame.stats.detected;
+    benchmark::DoNotOptimize(frame.features.data());
+  }
+  state.counters["features"] = benchmark::Counter(features, benchmark::Counter::kAvgIterations);
+  state.counters["detected"] = benchmark::Counter(detected, benchmark::Counter::kAvgIterations);
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_KltStill752(benchmark::State& state) { trackClip(state, stillClip(), options752(), false); }
+void BM_KltMoving752(benchmark::State& state) {
+  static const Clip clip = movingClip(stillClip());
+  trackClip(state, clip, options752(), false);
+}
+void BM_KltDetect752(benchmark::State& state) { trackClip(state, stillClip(), options752(), true); }
+void BM_KltStill256x128(benchmark::State& state) {
+  static const Clip clip = downscaled(stillClip(), 256, 128);
+  trackClip(state, clip, options256(), false);
+}
+void BM_KltMoving256x128(benchmark::State& state) {
+  static const Clip clip = downscaled(movingClip(stillClip()), 256, 128);
+  trackClip(state, clip, options256(), false);
+}
+
+BENCHMARK(BM_KltStill752)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KltMoving752)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KltDetect752)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KltStill256x128)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KltMoving256x128)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);  // the figure is for one core
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

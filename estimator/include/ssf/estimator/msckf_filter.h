@@ -1,0 +1,85 @@
+#pragma once
+// The MSCKF filter: IMU propagation, stochastic cloning, feature bookkeeping and the
+// visual update (msckf_update.h), divergence detection and recovery (msckf_health.h).
+//
+// Per frame (camera time t, IMU time t + td):
+//  1. propagate the IMU state and covariance to t + td through the buffered samples
+//     (imu_propagation.h; a gap between samples is integrated with interpolated
+//     readings and its process noise grows with the gap);
+//  2. missing image: no clone and no update (a clone without observations carries
+//     no information and would push informative clones out of the window);
+//  3. clone the pose, add the observations to their tracks;
+//  4. update with tracks that ended (id absent in this frame) and, when the window
+//     is over-full, with tracks seen by the oldest clone; then marginalize it.
+// Features used in an update are removed, so no measurement is used twice.
+//
+// Divergence (checked after propagation and after the update) is recorded as a
+// FailureEvent and followed by re-initialization from the last healthy state:
+// its pose extrapolated at constant velocity to the current time, biases kept, the
+// window and tracks cleared and the covariance reset to the initial one times
+// divergence.reinit_covariance_inflation.
+//
+// Not thread-safe.
+#include <cstddef>
+#include <deque>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "ssf/estimator/estimator.h"
+#include "ssf/estimator/feature_observation.h"
+#include "ssf/estimator/msckf_options.h"
+#include "ssf/estimator/msckf_state.h"
+#include "ssf/estimator/msckf_update.h"
+
+namespace ssf {
+
+/// What happened at one frame.
+struct MsckfFrameReport {
+  bool processed = false;            ///< false: before initialization or IMU did not reach the frame
+  bool cloned = false;
+  int features_used = 0;             ///< passed triangulation and the gate
+  int features_rejected_gate = 0;    ///< failed the chi-square test
+  int features_failed_triangulation = 0;
+  int measurement_rows = 0;          ///< after nullspace projection, before compression
+  bool diverged = false;             ///< a failure was detected (and the filter re-initialized)
+};
+
+class MsckfFilter {
+ public:
+  explicit MsckfFilter(MsckfOptions options = {});
+
+  /// Starts the filter at `state` (IMU clock) with the initial covariance of the options.
+  void initialize(const ImuState& state);
+  bool initialized() const { return initialized_; }
+
+  /// Non-finite samples and samples not after the previous one are dropped (counted).
+  void feedImu(const ImuSample& sample);
+
+  /// One camera frame at camera time t_cam_ns. `image_missing`: the frame carries no image.
+  MsckfFrameReport feedFrame(TimestampNs t_cam_ns, const FrameObservations& observations, bool image_missing = false);
+
+  const MsckfState& state() const { return state_; }
+  const MsckfOptions& options() const { return options_; }
+  const std::vector<FailureEvent>& failures() const { return failures_; }
+  std::size_t droppedImuSamples() const { return dropped_imu_samples_; }
+  std::size_t activeTracks() const { return tracks_.size(); }
+
+ private:
+  bool propagateTo(TimestampNs t_imu_ns, Eigen::Vector3d* omega_B);
+  void update(const std::vector<std::uint64_t>& track_ids, MsckfFrameReport* report);
+  void recover(TimestampNs t_cam_ns, TimestampNs t_imu_ns, const std::string& reason);
+  void trimImuBuffer();
+
+  MsckfOptions options_;
+  MsckfState state_;
+  bool initialized_ = false;
+  std::optional<MsckfState> last_good_;                 ///< after the last healthy frame
+  std::deque<ImuSample> imu_;                           ///< samples from just before the state time on
+  std::unordered_map<std::uint64_t, FeatureTrack> tracks_;
+  ChiSquareGate gate_;
+  std::vector<FailureEvent> failures_;
+  std::size_t dropped_imu_samples_ = 0;
+};
+
+}  // namespace ssf

@@ -1,0 +1,60 @@
+#pragma once
+// Options of the MSCKF (Mourikis & Roumeliotis 2007, as OpenVINS implements it).
+// One struct, in-class defaults; YAML parsing and range checks live in one place
+// outside the filter.
+#include "ssf/estimator/imu.h"
+#include "ssf/estimator/se3.h"
+#include "ssf/estimator/triangulation.h"
+
+namespace ssf {
+
+/// Standard deviations of the initial error state (diagonal covariance).
+struct MsckfInitialStd {
+  double attitude_rad = 0.01;        ///< roll/pitch error [rad]
+  double yaw_rad = 0.01;             ///< heading error [rad]
+  double position_m = 0.01;          ///< [m]
+  double velocity_mps = 0.05;        ///< [m/s]
+  double gyro_bias_radps = 0.005;    ///< [rad/s]
+  double accel_bias_mps2 = 0.05;     ///< [m/s^2]
+  double extrinsic_rotation_rad = 0.01;  ///< R_B_C error, when estimated [rad]
+  double extrinsic_position_m = 0.01;    ///< p_B_C error, when estimated [m]
+  double time_offset_s = 0.005;          ///< td error, when estimated [s]
+};
+
+/// When the filter is declared diverged (checked after propagation and after each update).
+struct MsckfDivergenceOptions {
+  double max_position_std_m = 100.0;       ///< largest allowed position std [m]
+  double max_velocity_std_mps = 10.0;      ///< largest allowed velocity std [m/s]
+  double max_attitude_std_rad = 1.0;       ///< largest allowed attitude std [rad]
+  double max_speed_mps = 100.0;            ///< largest plausible speed [m/s]
+  double max_accel_bias_mps2 = 2.0;        ///< largest plausible accelerometer bias [m/s^2]
+  double max_gyro_bias_radps = 0.5;        ///< largest plausible gyroscope bias [rad/s]
+  double reinit_covariance_inflation = 10.0;  ///< initial variances are multiplied by this at re-initialization [-]
+};
+
+struct MsckfOptions {
+  ImuNoise imu_noise;                  ///< continuous-time IMU noise densities
+  SE3 T_B_C;                           ///< camera -> body extrinsic (initial value when estimated)
+  double time_offset_s = 0.0;          ///< td, t_imu = t_cam + td (initial value when estimated) [s]
+
+  int max_clones = 11;                 ///< sliding-window size (cloned poses) [-]
+  int max_features_per_update = 60;    ///< features used per update, longest tracks first [-]
+  int min_track_length = 3;            ///< observations a track needs to be used [-]
+  double pixel_noise_px = 1.0;         ///< feature measurement std [px]
+  double focal_length_px = 460.0;      ///< converts pixel noise to normalized coordinates [px]
+  bool chi2_gating = true;             ///< reject features whose projected residual fails the chi-square test
+  double chi2_confidence = 0.95;       ///< gate quantile [-]
+  double chi2_multiplier = 1.0;        ///< scales the gate threshold (OpenVINS's chi2_multipler) [-]
+  TriangulationOptions triangulation;  ///< multi-view triangulation limits
+
+  bool first_estimate_jacobians = true;  ///< FEJ: measurement Jacobians at each clone's first estimate
+  bool estimate_extrinsic = false;       ///< online camera-IMU extrinsic calibration (6 states)
+  bool estimate_time_offset = false;     ///< online camera-IMU time-offset calibration (1 state)
+
+  MsckfInitialStd initial_std;           ///< initial covariance
+  MsckfDivergenceOptions divergence;     ///< divergence detection and recovery
+
+  double normalizedNoise() const { return pixel_noise_px / focal_length_px; }  ///< [normalized units]
+};
+
+}  // namespace ssf

@@ -1,0 +1,213 @@
+#include "ssf/estimator/msckf_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "ssf/estimator/imu_propagation.h"
+#include "ssf/estimator/msckf_health.h"
+#include "ssf/estimator/triangulation.h"
+
+namespace ssf {
+
+MsckfFilter::MsckfFilter(MsckfOptions options) : options_(std::move(options)), gate_(options_.chi2_confidence) {}
+
+void MsckfFilter::initialize(const ImuState& state) {
+  state_ = MsckfState(state, options_);
+  initialized_ = true;
+  last_good_ = state_;
+  tracks_.clear();
+  trimImuBuffer();
+}
+
+void MsckfFilter::feedImu(const ImuSample& sample) {
+  const bool finite = sample.gyro.allFinite() && sample.accel.allFinite();
+  if (!finite || (!imu_.empty() && sample.t_ns <= imu_.back().t_ns)) {
+    ++dropped_imu_samples_;
+    return;
+  }
+  imu_.push_back(sample);
+  if (!initialized_) {
+    // Nothing to propagate yet: keep a short history only.
+    while (imu_.size() > 2 && nsToSeconds(sample.t_ns - imu_[1].t_ns) > 1.0) imu_.pop_front();
+  }
+}
+
+void MsckfFilter::trimImuBuffer() {
+  // Keep the last sample at or before the state time (the start of the next interval).
+  while (imu_.size() > 1 && imu_[1].t_ns <= state_.imu.t_ns) imu_.pop_front();
+}
+
+bool MsckfFilter::propagateTo(TimestampNs t_imu_ns, Eigen::Vector3d* omega_B) {
+  if (imu_.empty() || imu_.back().t_ns < t_imu_ns) return false;
+  ImuTransition Phi = ImuTransition::Identity();
+  ImuCovariance Q = ImuCovariance::Zero();
+  ImuStepJacobians step;
+  const TimestampNs t0 = state_.imu.t_ns;
+  // Reading at the state time: interpolated, or held from the first sample when the
+  // buffer starts later (the first interval after initialization).
+  std::size_t j = 0;
+  while (j < imu_.size() && imu_[j].t_ns <= t0) ++j;
+  ImuSample previous = j == 0 ? imu_.front() : (j < imu_.size() ? interpolateImu(imu_[j - 1], imu_[j], t0) : imu_.back());
+  previous.t_ns = t0;
+  ImuSample last_used = previous;
+  for (; j < imu_.size() && state_.imu.t_ns < t_imu_ns; ++j) {
+    ImuSample next = imu_[j];
+    if (next.t_ns > t_imu_ns) next = j == 0 ? ImuSample{t_imu_ns, imu_[0].gyro, imu_[0].accel} : interpolateImu(imu_[j - 1], imu_[j], t_imu_ns);
+    state_.imu = propagateStep(state_.imu, previous, next, options_.imu_noise, &step);
+    Phi = step.Phi * Phi;
+    Q = step.Phi * Q * step.Phi.transpose() + step.Qd;
+    previous = next;
+    last_used = next;
+  }
+  state_.imu.t_ns = t_imu_ns;
+  state_.propagateCovariance(Phi, Q);
+  if (omega_B) *omega_B = last_used.gyro - state_.imu.gyro_bias;
+  trimImuBuffer();
+  return true;
+}
+
+MsckfFrameReport MsckfFilter::feedFrame(TimestampNs t_cam_ns, const FrameObservations& observations, bool image_missing) {
+  MsckfFrameReport report;
+  if (!initialized_) return report;
+  TimestampNs t_imu_ns = t_cam_ns + secondsToNs(state_.td_s);
+  // A td estimate that moved back by more than the frame spacing: clone at the state time.
+  t_imu_ns = std::max(t_imu_ns, state_.imu.t_ns);
+  if (!state_.clones.empty() && t_cam_ns <= state_.clones.back().t_cam_ns) return report;  // out of order
+  Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();
+  if (!propagateTo(t_imu_ns, &omega_B)) return report;
+  report.processed = true;
+  if (const auto reason = checkFilterHealth(state_, options_.divergence)) {
+    recover(t_cam_ns, t_imu_ns, "after propagation: " + *reason);
+    report.diverged = true;
+    return report;
+  }
+  if (image_missing) {
+    last_good_ = state_;
+    return report;
+  }
+
+  state_.augmentClone(t_cam_ns, omega_B);
+  report.cloned = true;
+  std::unordered_set<std::uint64_t> seen;
+  for (const FeatureObservation& obs : observations) {
+    if (!obs.xy.allFinite() || !seen.insert(obs.id).second) continue;
+    FeatureTrack& track = tracks_[obs.id];
+    track.id = obs.id;
+    track.observations[t_cam_ns] = obs.xy;
+  }
+
+  // Tracks that ended: use them now or never.
+  std::vector<std::uint64_t> ended;
+  for (const auto& [id, track] : tracks_) {
+    if (!seen.count(id)) ended.push_back(id);
+  }
+  update(ended, &report);
+  for (const std::uint64_t id : ended) tracks_.erase(id);
+
+  if (static_cast<int>(state_.clones.size()) > options_.max_clones) {
+    const TimestampNs oldest = state_.clones.front().t_cam_ns;
+    std::vector<std::uint64_t> in_oldest;
+    for (const auto& [id, track] : tracks_) {
+      if (track.observations.count(oldest)) in_oldest.push_back(id);
+    }
+    update(in_oldest, &report);
+    state_.marginalizeClone(0);
+    for (auto it = tracks_.begin(); it != tracks_.end();) {
+      it->second.observations.erase(oldest);
+      it = it->second.observations.empty() ? tracks_.erase(it) : std::next(it);
+    }
+  }
+
+  if (const auto reason = checkFilterHealth(state_, options_.divergence)) {
+    recover(t_cam_ns, t_imu_ns, "after update: " + *reason);
+    report.diverged = true;
+    return report;
+  }
+  last_good_ = state_;
+  return report;
+}
+
+void MsckfFilter::update(const std::vector<std::uint64_t>& ids, MsckfFrameReport* report) {
+  // Candidates with enough observations in the window, longest tracks first.
+  std::unordered_set<TimestampNs> clone_times;
+  for (const PoseClone& c : state_.clones) clone_times.insert(c.t_cam_ns);
+  std::vector<std::pair<int, std::uint64_t>> candidates;
+  for (const std::uint64_t id : ids) {
+    const auto it = tracks_.find(id);
+    if (it == tracks_.end()) continue;
+    int in_window = 0;
+    for (const auto& obs : it->second.observations) in_window += clone_times.count(obs.first) ? 1 : 0;
+    if (in_window >= std::max(2, options_.min_track_length)) candidates.emplace_back(in_window, id);
+  }
+  if (candidates.empty()) return;
+  std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  if (static_cast<int>(candidates.size()) > options_.max_features_per_update) candidates.resize(options_.max_features_per_update);
+
+  const double sigma2 = options_.normalizedNoise() * options_.normalizedNoise();
+  std::vector<Eigen::MatrixXd> blocks_H;
+  std::vector<Eigen::VectorXd> blocks_r;
+  int rows = 0;
+  std::vector<CameraObservation> views;
+  for (const auto& [length, id] : candidates) {
+    FeatureTrack& track = tracks_.at(id);
+    views.clear();
+    for (std::size_t i = 0; i < state_.clones.size(); ++i) {
+      const auto obs = track.observations.find(state_.clones[i].t_cam_ns);
+      if (obs != track.observations.end()) views.push_back({state_.cameraPose(i), obs->second});
+    }
+    const TriangulationResult point = triangulate(views, options_.triangulation);
+    if (!point.ok()) {
+      ++report->features_failed_triangulation;
+      continue;
+    }
+    FeatureJacobian J;
+    if (!featureJacobian(state_, track, point.p_W, options_.first_estimate_jacobians, &J)) {
+      ++report->features_failed_triangulation;
+      continue;
+    }
+    projectLeftNullspace(J.H_f, J.H_x, J.r);
+    if (options_.chi2_gating) {
+      const double distance = mahalanobisDistance(J.H_x, J.r, state_.P, sigma2);
+      if (!(distance < options_.chi2_multiplier * gate_.threshold(static_cast<int>(J.r.size())))) {
+        ++report->features_rejected_gate;
+        tracks_.erase(id);  // an outlier track: do not try it again
+        continue;
+      }
+    }
+    rows += static_cast<int>(J.r.size());
+    blocks_H.push_back(std::move(J.H_x));
+    blocks_r.push_back(std::move(J.r));
+    ++report->features_used;
+    tracks_.erase(id);  // its measurements are used up
+  }
+  if (rows == 0) return;
+  Eigen::MatrixXd H(rows, state_.dim());
+  Eigen::VectorXd r(rows);
+  int row = 0;
+  for (std::size_t k = 0; k < blocks_H.size(); ++k) {
+    H.middleRows(row, blocks_H[k].rows()) = blocks_H[k];
+    r.segment(row, blocks_r[k].size()) = blocks_r[k];
+    row += static_cast<int>(blocks_H[k].rows());
+  }
+  report->measurement_rows += rows;
+  compressMeasurement(H, r);
+  ekfUpdate(state_, H, r, sigma2);
+}
+
+void MsckfFilter::recover(TimestampNs t_cam_ns, TimestampNs t_imu_ns, const std::string& reason) {
+  failures_.push_back({t_cam_ns, reason});
+  const MsckfState good = last_good_ ? *last_good_ : state_;
+  ImuState restart = good.imu;
+  const double dt = nsToSeconds(t_imu_ns - restart.t_ns);
+  if (dt > 0.0) restart.p_W_B += restart.v_W * dt;  // constant-velocity bridge over the bad interval
+  restart.t_ns = t_imu_ns;
+  state_ = MsckfState(restart, options_, options_.divergence.reinit_covariance_inflation);
+  state_.T_B_C = good.T_B_C;
+  state_.td_s = good.td_s;
+  tracks_.clear();
+  trimImuBuffer();
+  last_good_ = state_;
+}
+
+}  // namespace ssf

@@ -1,0 +1,18 @@
+# ssf::evaluation — association, alignment and the metrics of DESIGN §6 (paper MAE,
+# KITTI odometry, ATE, RPE), split per degradation label.
+ssf_add_library(NAME evaluation
+  SOURCES
+    src/association.cpp
+    src/alignment.cpp
+    src/statistics.cpp
+    src/absolute_error.cpp
+    src/relative_error.cpp
+    src/kitti_odometry.cpp
+    src/degradation_split.cpp
+    src/evaluate.cpp
+    src/evaluation_json.cpp
+  LINK_PUBLIC ssf::datasets nlohmann_json::nlohmann_json)
+# The label structs (degradations/labels.h) are used from the header alone, so this
+# library builds whether or not ssf::degradations is there yet.
+target_include_directories(ssf_evaluation PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/degradations/include>)

@@ -1,0 +1,65 @@
+#pragma once
+// Options of the KLT feature tracker (klt_tracker.h). Defaults suit 752x480 EuRoC
+// images at 20 Hz; scale the pixel sizes with the image for other resolutions.
+#include <optional>
+#include <string>
+
+namespace ssf {
+
+enum class CornerDetector {
+  kGftt,  ///< Shi-Tomasi minimum eigenvalue (cv::goodFeaturesToTrack) per grid cell
+  kFast,  ///< FAST-9 with non-maximum suppression, strongest responses per grid cell
+};
+
+enum class ImageEqualization {
+  kNone,       ///< track on the raw image
+  kHistogram,  ///< global histogram equalization (cv::equalizeHist)
+  kClahe,      ///< contrast-limited adaptive histogram equalization (cv::CLAHE)
+};
+
+struct KltOptions {
+  // Feature budget and grid.
+  int max_features = 200;          ///< feature budget: never more tracks than this per frame [features], >= 1
+  int cell_size_px = 40;           ///< edge of the square detection grid cells [px], >= 4
+  double min_distance_px = 15.0;   ///< new corners keep at least this distance to every feature [px], >= 0
+  int border_px = 12;              ///< no detection and no tracks closer than this to the image edge [px], >= 0;
+                                   ///< keep it above lk_window_px / 2: windows reaching past the edge bias the flow
+
+  // Corner detection.
+  CornerDetector detector = CornerDetector::kGftt;
+  double gftt_quality = 0.01;      ///< min eigenvalue relative to the best corner of the cell [-], (0, 1]
+  int gftt_block_size = 3;         ///< neighbourhood of the structure tensor [px], odd, >= 3
+  int fast_threshold = 10;         ///< FAST intensity difference [grey levels], 1..254
+
+  // Pyramidal Lucas-Kanade.
+  int lk_window_px = 21;           ///< edge of the square LK window [px], odd, >= 5
+  int lk_pyramid_levels = 3;       ///< pyramid levels above the full image (OpenCV maxLevel) [-], 0..8
+  int lk_max_iterations = 30;      ///< Gauss-Newton iterations per level [-], >= 1
+  double lk_epsilon_px = 0.01;     ///< stop iterating once the update is below this [px], > 0
+  double lk_min_eigenvalue = 1e-4; ///< reject points whose window min eigenvalue / window area is below this (OpenCV minEigThreshold) [-], >= 0
+
+  // Outlier rejection.
+  bool forward_backward_check = true;   ///< track back from the new frame and compare
+  double fb_threshold_px = 0.5;         ///< max forward-backward round-trip error [px], > 0
+  bool ransac = true;                   ///< epipolar RANSAC on undistorted points
+  double ransac_threshold_px = 1.0;     ///< max distance to the epipolar line, at the mean focal length [px], > 0
+  double ransac_confidence = 0.999;     ///< RANSAC success probability [-], (0, 1)
+  int ransac_max_iterations = 500;      ///< RANSAC iteration cap [-], >= 1
+
+  // Image preprocessing.
+  ImageEqualization equalization = ImageEqualization::kNone;
+  double clahe_clip_limit = 2.0;   ///< CLAHE contrast limit [-], > 0
+  int clahe_tiles = 8;             ///< CLAHE tiles per image side [-], >= 1
+};
+
+/// Throws std::invalid_argument naming the first field out of range, with its value.
+void validateKltOptions(const KltOptions& options);
+
+/// "gftt" | "fast".
+std::optional<CornerDetector> cornerDetectorFromString(const std::string& name);
+std::string toString(CornerDetector detector);
+/// "none" | "histogram" | "clahe".
+std::optional<ImageEqualization> imageEqualizationFromString(const std::string& name);
+std::string toString(ImageEqualization equalization);
+
+}  // namespace ssf

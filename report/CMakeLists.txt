@@ -1,0 +1,11 @@
+# ssf::report — tables, plots (gnuplot subprocess) and Markdown / self-contained HTML
+# reports of evaluations; the comparison tool builds on it.
+ssf_add_library(NAME report
+  SOURCES
+    src/table.cpp
+    src/plot.cpp
+    src/gnuplot.cpp
+    src/writer.cpp
+    src/evaluation_report.cpp
+  LINK_PUBLIC ssf::evaluation nlohmann_json::nlohmann_json
+  LINK_PRIVATE ssf::datasets)

@@ -1,0 +1,40 @@
+#pragma once
+// Writes a Document into a folder:
+//   report.md            Markdown, figures linked as figures/<id>.png
+//   report.html          one self-contained page, PNGs embedded as base64 data URIs
+//   report.json          Document::data
+//   tables/<id>.csv      every table, numbers at full precision
+//   figures/<id>.png     rendered plots (when gnuplot is available)
+//   figures/<id>.csv     every plotted number
+// Without gnuplot (or when a plot fails) the pages say so and keep their tables.
+// Every file is written atomically; the folder may already exist (files are replaced).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ssf/report/document.h"
+#include "ssf/report/gnuplot.h"
+
+namespace ssf::report {
+
+struct WriteOptions {
+  GnuplotOptions gnuplot;
+  bool render_plots = true;  ///< false: skip gnuplot (pages say plots were not rendered)
+};
+
+struct WrittenReport {
+  std::filesystem::path markdown;
+  std::filesystem::path html;
+  std::filesystem::path json;
+  std::vector<std::filesystem::path> figures;  ///< PNGs actually rendered
+  std::vector<std::filesystem::path> csv_files;
+  std::vector<std::string> plot_problems;      ///< why plots are missing, if any
+};
+
+/// Throws InputError when the folder or a file cannot be written.
+WrittenReport writeReport(const Document& document, const std::filesystem::path& folder, const WriteOptions& options = {});
+
+/// RFC 4648 base64 with padding.
+std::string base64Encode(const std::string& bytes);
+
+}  // namespace ssf::report

@@ -1,0 +1,75 @@
+#pragma once
+// Ray-casting renderer: for each pixel, S x S rays through the camera model (a table of
+// unprojected sub-pixel bearings, so any distortion is exact), nearest hit in the world,
+// procedural albedo band-limited by the pixel footprint, Lambert shading from one
+// directional light plus ambient, haze towards the sky, an exposure gain that may vary
+// over time, gamma, and per-pixel sensor noise. Every pixel is a pure function of the
+// world, pose, time and frame index: the result never depends on evaluation order or on
+// the number of threads.
+//
+// Frames: C camera (x right, y down, z forward); T_W_C maps camera points to the world.
+// Pixels: centre of the top-left pixel at (0, 0), as ssf::CameraModel.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include "ssf/estimator/camera.h"
+#include "ssf/estimator/se3.h"
+#include "ssf/simulator/world.h"
+
+namespace ssf::simulator {
+
+struct RenderOptions {
+  int supersampling = 2;           ///< S: S x S rays per pixel [1, 8]
+  double max_distance_m = 400.0;   ///< rays beyond this see the sky [m]
+  Eigen::Vector3d light_dir_W = Eigen::Vector3d(0.4, 0.25, 0.88);  ///< towards the light (normalized)
+  double ambient = 0.45;           ///< ambient share of the radiance [0, 1]
+  double diffuse = 0.55;           ///< Lambert share of the radiance [0, 1]
+  double sky_horizon = 0.85;       ///< sky radiance at the horizon [0, 1]
+  double sky_zenith = 0.65;        ///< sky radiance straight up [0, 1]
+  double haze_distance_m = 0.0;    ///< e-folding distance of haze towards the sky; 0 = none [m]
+  double exposure = 1.0;           ///< radiance gain before gamma
+  double exposure_variation = 0.0; ///< relative amplitude of the slow gain change over time [0, 0.9]
+  double exposure_period_s = 20.0; ///< period of that change [s]
+  double gamma = 1.6;              ///< display gamma (DN = 255 (gain radiance)^(1/gamma))
+  double pixel_noise_std = 0.8;    ///< Gaussian sensor noise [DN]
+  std::uint64_t seed = 1;          ///< pixel noise and exposure phase
+};
+
+class Renderer {
+ public:
+  /// Precomputes the ray table for `camera`; `world` must be finalized and outlive this.
+  /// Throws std::invalid_argument on options out of range.
+  Renderer(const World& world, const CameraModel& camera, const RenderOptions& options);
+
+  /// 8-bit image (CV_8UC1, or CV_8UC3 BGR when `color`) seen from T_W_C at time t_s [s]
+  /// (drives the exposure change); `frame_index` seeds the sensor noise.
+  cv::Mat render(const SE3& T_W_C, double t_s, std::uint64_t frame_index, bool color = false) const;
+
+  /// Depth (z in the camera frame) of the surface seen through each pixel centre, CV_64F
+  /// [m]; 0 where the ray sees the sky.
+  cv::Mat renderDepth(const SE3& T_W_C) const;
+
+  /// Exposure gain at time t_s (1 + variation sin(...)) * exposure.
+  double gainAt(double t_s) const;
+
+  const CameraModel& camera() const { return camera_; }
+
+ private:
+  /// Linear radiance (gray or RGB) of one ray.
+  Eigen::Vector3d shade(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double footprint_per_m,
+                        bool color) const;
+
+  const World& world_;
+  CameraModel camera_;
+  RenderOptions options_;
+  Eigen::Vector3d light_dir_;
+  double exposure_phase_ = 0.0;
+  double footprint_per_m_ = 0.0;    ///< sub-sample footprint per metre of distance (perpendicular)
+  std::vector<float> rays_;         ///< width*height*S*S unit bearings (x, y, z) in C
+  std::vector<double> tint_luma_;   ///< per material: luminance of its tint
+};
+
+}  // namespace ssf::simulator
