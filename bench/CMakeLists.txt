@@ -10,3 +10,7 @@ target_compile_definitions(ssf_read_bench PRIVATE SSF_SHARED_DATA_DIR="${SSF_SHA
 add_executable(ssf_klt_bench klt_bench.cpp)
 target_link_libraries(ssf_klt_bench PRIVATE ssf::frontends ssf::datasets opencv_imgproc benchmark::benchmark ssf_warnings)
 target_compile_definitions(ssf_klt_bench PRIVATE SSF_SHARED_DATA_DIR="${SSF_SHARED_DATA_DIR}")
+
+# Degradations on the fly: ms per 752x480 / 512x256 frame (occlusion, blur + noise), IMU pass per flight.
+add_executable(ssf_degradations_bench degradations_bench.cpp)
+target_link_libraries(ssf_degradations_bench PRIVATE ssf::degradations benchmark::benchmark ssf_warnings)

@@ -5,6 +5,7 @@
 //                so tracks leave the image and cells are refilled every frame.
 //  - Still256x128 / Moving256x128: the frames downscaled to 256x128 (network input size).
 //  - Detect752:  a tracker reset before every frame: pyramid + full detection only.
+//  - *Gftt:      the same with Shi-Tomasi corners instead of FAST (the default).
 // Run: ssf_klt_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Data from $SSF_SHARED_DATA or ../shared/data; skipped with a message when absent.
 #include <cmath>
@@ -127,6 +128,17 @@ void BM_KltMoving752(benchmark::State& state) {
   trackClip(state, clip, options752(), false);
 }
 void BM_KltDetect752(benchmark::State& state) { trackClip(state, stillClip(), options752(), true); }
+void BM_KltDetect752Gftt(benchmark::State& state) {
+  ssf::KltOptions options = options752();
+  options.detector = ssf::CornerDetector::kGftt;
+  trackClip(state, stillClip(), options, true);
+}
+void BM_KltMoving752Gftt(benchmark::State& state) {
+  static const Clip clip = movingClip(stillClip());
+  ssf::KltOptions options = options752();
+  options.detector = ssf::CornerDetector::kGftt;
+  trackClip(state, clip, options, false);
+}
 void BM_KltStill256x128(benchmark::State& state) {
   static const Clip clip = downscaled(stillClip(), 256, 128);
   trackClip(state, clip, options256(), false);
@@ -139,6 +151,8 @@ void BM_KltMoving256x128(benchmark::State& state) {
 BENCHMARK(BM_KltStill752)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KltMoving752)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KltDetect752)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KltDetect752Gftt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KltMoving752Gftt)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KltStill256x128)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KltMoving256x128)->Unit(benchmark::kMillisecond);
 

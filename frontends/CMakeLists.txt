@@ -9,6 +9,7 @@ ssf_add_library(NAME frontends
     src/epipolar_ransac.cpp
     src/klt_tracker.cpp
     src/tracker_factory.cpp
+    src/tracker_config_yaml.cpp
     src/track_drawing.cpp
   LINK_PUBLIC ssf::estimator opencv_core opencv_imgproc
-  LINK_PRIVATE opencv_video opencv_calib3d opencv_features2d)
+  LINK_PRIVATE opencv_video opencv_calib3d opencv_features2d yaml-cpp)

@@ -8,7 +8,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const auto separator = (data[0] & 1) ? ssf::CsvReader::Separator::kWhitespace : ssf::CsvReader::Separator::kComma;
+  // First byte 'w': whitespace separated; anything else: comma separated.
+  const auto separator = data[0] == 'w' ? ssf::CsvReader::Separator::kWhitespace : ssf::CsvReader::Separator::kComma;
   const auto path = ssf::fuzz::scratchDir() / "input.csv";
   ssf::fuzz::writeBytes(path, ssf::fuzz::asText(data + 1, size - 1));
   ssf::fuzz::expectOnlyInputError([&] {

@@ -1,5 +1,6 @@
 // EuRoC ASL reader: the input becomes one of the three data.csv files of a small,
-// otherwise valid mav0/ folder (chosen by the first byte), read with readEurocAsl.
+// otherwise valid mav0/ folder (first byte 'i' imu0, 'c' cam0, else the ground truth),
+// read with readEurocAsl.
 #include <cstdio>
 #include <cstdlib>
 
@@ -45,7 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }();
   (void)layout_written;
   const std::string_view input = ssf::fuzz::asText(data + 1, size - 1);
-  const int which = data[0] % 3;
+  const int which = data[0] == 'i' ? 0 : data[0] == 'c' ? 1 : 2;
   ssf::fuzz::writeBytes(mav0 / "imu0" / "data.csv", which == 0 ? input : std::string_view(kImuCsv));
   ssf::fuzz::writeBytes(mav0 / "cam0" / "data.csv", which == 1 ? input : std::string_view(kCamCsv));
   ssf::fuzz::writeBytes(mav0 / "state_groundtruth_estimate0" / "data.csv",

@@ -1,5 +1,6 @@
-// KITTI raw calibration: the input replaces one of the three calib_*.txt files (chosen
-// by the first byte; the other two are valid), then every camera is composed both ways.
+// KITTI raw calibration: the input replaces one of the three calib_*.txt files (first
+// byte 'i' imu_to_velo, 'v' velo_to_cam, else cam_to_cam; the other two stay valid),
+// then every camera is composed both ways.
 #include <cstdio>
 #include <cstdlib>
 
@@ -35,7 +36,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   const auto dir = ssf::fuzz::scratchDir() / "calib";
   const std::string_view input = ssf::fuzz::asText(data + 1, size - 1);
-  const int which = data[0] % 3;
+  const int which = data[0] == 'i' ? 0 : data[0] == 'v' ? 1 : 2;
   ssf::fuzz::writeBytes(dir / "calib_imu_to_velo.txt", which == 0 ? input : std::string_view(kImuToVelo));
   ssf::fuzz::writeBytes(dir / "calib_velo_to_cam.txt", which == 1 ? input : std::string_view(kVeloToCam));
   const std::string cam = camToCam();

@@ -30,7 +30,8 @@ void checkRoundTrip(const ssf::Trajectory& read, TrajectoryFormat format) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const int mode = data[0] % 5;
+  // First byte: 't' TUM, 'k' KITTI, 'e' EuRoC CSV, 'K' KITTI with times, else detection.
+  const char mode = static_cast<char>(data[0]);
   std::string_view text = ssf::fuzz::asText(data + 1, size - 1);
   // KITTI with times: the bytes after the first NUL are the times file.
   std::string_view times_text;
@@ -39,16 +40,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     text = text.substr(0, nul);
   }
   const auto dir = ssf::fuzz::scratchDir();
-  const auto path = dir / (mode == 2 ? "input.csv" : "input.txt");
+  const auto path = dir / (mode == 'e' ? "input.csv" : "input.txt");
   const auto times = dir / "input_times.txt";
   ssf::fuzz::writeBytes(path, text);
   ssf::fuzz::writeBytes(times, times_text);
   ssf::fuzz::expectOnlyInputError([&] {
     switch (mode) {
-      case 0: checkRoundTrip(ssf::readTrajectory(path, TrajectoryFormat::kTum), TrajectoryFormat::kTum); break;
-      case 1: checkRoundTrip(ssf::readTrajectory(path, TrajectoryFormat::kKitti), TrajectoryFormat::kKitti); break;
-      case 2: checkRoundTrip(ssf::readTrajectory(path, TrajectoryFormat::kEurocCsv), TrajectoryFormat::kEurocCsv); break;
-      case 3:
+      case 't': checkRoundTrip(ssf::readTrajectory(path, TrajectoryFormat::kTum), TrajectoryFormat::kTum); break;
+      case 'k': checkRoundTrip(ssf::readTrajectory(path, TrajectoryFormat::kKitti), TrajectoryFormat::kKitti); break;
+      case 'e': checkRoundTrip(ssf::readTrajectory(path, TrajectoryFormat::kEurocCsv), TrajectoryFormat::kEurocCsv); break;
+      case 'K':
         checkRoundTrip(ssf::readTrajectory(path, TrajectoryFormat::kKitti, times), TrajectoryFormat::kKitti);
         break;
       default: {

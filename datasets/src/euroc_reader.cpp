@@ -160,6 +160,7 @@ CameraStream readCamera(const fs::path& folder, const std::string& name) {
     time.check(csv, frame.t_ns);
     const std::string filename(csv.text(1));
     if (filename.empty()) csv.fail("filename", "empty file name");
+    if (fs::path(filename).is_absolute()) csv.fail("filename", "'" + filename + "' must be relative to data/");
     const fs::path image = data_folder / filename;
     const bool exists = filename.find('/') == std::string::npos ? present.count(filename) > 0 : fs::is_regular_file(image);
     if (!exists) csv.fail("filename", "image listed but absent: " + image.string());

@@ -145,6 +145,7 @@ void writeEurocAsl(const Sequence& sequence, const fs::path& out, const ImageSou
 
   for (std::size_t c = 0; c < sequence.cameras.size(); ++c) {
     const CameraStream& camera = sequence.cameras[c];
+    // Folders are numbered by position (the reader names cameras after their folders).
     const fs::path folder = mav0 / ("cam" + std::to_string(c));
     makeFolder(folder / "data");
     CsvText csv("#timestamp [ns],filename");

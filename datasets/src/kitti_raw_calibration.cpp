@@ -15,6 +15,12 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kRotationTolerance = 1e-3;  // max |R^T R - I|; KITTI prints 7 digits
+// Physical ranges: a rig spans metres and a lens has a focal length of pixels, not
+// 1e-300 or 1e300 (which would also overflow the compositions below).
+constexpr double kMaxTranslation = 1e3;         // [m] any extrinsic translation entry
+constexpr double kMinFocal = 1.0, kMaxFocal = 1e6;  // [px]
+constexpr double kMaxPrincipalPoint = 1e6;      // [px]
+constexpr double kMaxProjectionOffset = 1e9;    // [px m] P_rect(:,3) = K t
 
 struct CalibEntry {
   std::int64_t line = 0;
@@ -69,9 +75,12 @@ class CalibFile {
     return R;
   }
 
-  Eigen::Vector3d vector3(const std::string& key) const {
+  // A translation [m], each entry within kMaxTranslation.
+  Eigen::Vector3d translation(const std::string& key) const {
     const auto& v = entry(key).values;
-    return {v[0], v[1], v[2]};
+    const Eigen::Vector3d t(v[0], v[1], v[2]);
+    if (!(t.cwiseAbs().maxCoeff() <= kMaxTranslation)) fail(key, "translation beyond +-1000 m");
+    return t;
   }
 
   // "1.392000e+03 5.120000e+02": a positive whole width and height.
@@ -87,12 +96,24 @@ class CalibFile {
     return size;
   }
 
-  // K or the left 3x3 of P: positive focal lengths, last row (0 0 1).
+  // K or the left 3x3 of P: [fx s cx; 0 fy cy; 0 0 1] with focal lengths in pixels.
   void requireIntrinsic(const std::string& key, const Eigen::Matrix3d& K) const {
-    if (!(K(0, 0) > 0.0 && K(1, 1) > 0.0) || K(2, 0) != 0.0 || K(2, 1) != 0.0 || K(2, 2) != 1.0 ||
-        K(1, 0) != 0.0) {
-      fail(key, "not a camera matrix [fx s cx; 0 fy cy; 0 0 1] with positive focal lengths");
+    if (K(1, 0) != 0.0 || K(2, 0) != 0.0 || K(2, 1) != 0.0 || K(2, 2) != 1.0) {
+      fail(key, "not a camera matrix [fx s cx; 0 fy cy; 0 0 1]");
     }
+    const auto in = [](double x, double lo, double hi) { return x >= lo && x <= hi; };
+    if (!in(K(0, 0), kMinFocal, kMaxFocal) || !in(K(1, 1), kMinFocal, kMaxFocal) ||
+        !in(std::abs(K(0, 1)), 0.0, kMaxFocal)) {
+      fail(key, "focal lengths must lie in [1, 1e6] px (and |skew| <= 1e6)");
+    }
+    if (!in(std::abs(K(0, 2)), 0.0, kMaxPrincipalPoint) || !in(std::abs(K(1, 2)), 0.0, kMaxPrincipalPoint)) {
+      fail(key, "principal point beyond +-1e6 px");
+    }
+  }
+
+  // P_rect_0i(:,3) = K t: bounded so that t = K^-1 P(:,3) stays a plausible baseline.
+  void requireProjectionOffset(const std::string& key, const Eigen::Vector3d& offset) const {
+    if (!(offset.cwiseAbs().maxCoeff() <= kMaxProjectionOffset)) fail(key, "fourth column beyond +-1e9");
   }
 
   const std::string& path() const { return path_; }
@@ -104,7 +125,7 @@ class CalibFile {
 
 SE3 readRigid(const fs::path& path) {
   const CalibFile file(path, {{"R", 9}, {"T", 3}});
-  return SE3(file.rotation("R"), file.vector3("T"));
+  return SE3(file.rotation("R"), file.translation("T"));
 }
 
 std::string cameraKey(const char* prefix, int i) { return std::string(prefix) + "0" + std::to_string(i); }
@@ -137,13 +158,14 @@ KittiCalibration readKittiCalibration(const fs::path& calibration_dir) {
     file.requireIntrinsic(cameraKey("K_", i), camera.K);
     const auto& d = file.entry(cameraKey("D_", i)).values;
     for (std::size_t j = 0; j < 5; ++j) camera.D[j] = d[j];
-    camera.T_cami_cam0 = SE3(file.rotation(cameraKey("R_", i)), file.vector3(cameraKey("T_", i)));
+    camera.T_cami_cam0 = SE3(file.rotation(cameraKey("R_", i)), file.translation(cameraKey("T_", i)));
     camera.rect_size = file.imageSize(cameraKey("S_rect_", i));
     const auto& p = file.entry(cameraKey("P_rect_", i)).values;
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 4; ++c) camera.P_rect(r, c) = p[static_cast<std::size_t>(4 * r + c)];
     }
     file.requireIntrinsic(cameraKey("P_rect_", i), camera.P_rect.leftCols<3>());
+    file.requireProjectionOffset(cameraKey("P_rect_", i), camera.P_rect.col(3));
   }
   return calibration;
 }

@@ -13,6 +13,7 @@ namespace {
 
 constexpr double kEarthRadius = 6378137.0;  // [m] equatorial radius the devkit's Mercator uses
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kMaxAltitude = 1e6;  // [m]
 
 // Mercator projection of the devkit: x east, y north [m], true to scale at the latitude
 // whose cosine is `scale`.
@@ -75,6 +76,8 @@ OxtsPacket readOxtsPacket(const std::filesystem::path& path) {
   }
   if (std::abs(v[0]) >= 90.0) reader.fail("lat", "latitude must lie in (-90, 90) degrees");
   if (std::abs(v[1]) > 360.0) reader.fail("lon", "longitude must lie in [-360, 360] degrees");
+  // Beyond this the pose arithmetic would overflow; no vehicle is 1000 km up.
+  if (std::abs(v[2]) > kMaxAltitude) reader.fail("alt", "altitude beyond +-1e6 m");
   for (std::size_t i = 3; i < 6; ++i) {
     if (std::abs(v[i]) > 2 * kPi + 1e-6) reader.fail(kNames[i], "angle beyond +-2 pi rad (degrees?)");
   }

@@ -1,6 +1,7 @@
 #include "ssf/degradations/degraded_sequence.h"
 
 #include <algorithm>
+#include <memory>
 #include <stdexcept>
 
 #include "ssf/degradations/degradation_plan.h"
@@ -72,8 +73,11 @@ std::size_t DegradedSequence::labelIndexOf(std::size_t camera, std::size_t clean
 }
 
 cv::Mat DegradedSequence::loadImage(std::size_t camera, std::size_t i, bool color) const {
-  const std::size_t clean_index = cleanFrameIndex(camera, i);
-  const cv::Mat image = clean_.cameras[camera].loadImage(clean_index, color);
+  return degradedPixels(camera, cleanFrameIndex(camera, i), color);
+}
+
+cv::Mat DegradedSequence::degradedPixels(std::size_t camera, std::size_t clean_index, bool color) const {
+  const cv::Mat image = clean_.cameras.at(camera).loadImage(clean_index, color);
   if (labels_.empty()) return image;
   return degradeImage(image, labels_[labelIndexOf(camera, clean_index)], config_.seed, camera, label_width_,
                       label_height_);
@@ -101,6 +105,37 @@ NetworkFrameInput DegradedSequence::networkInput(std::size_t k, bool color) cons
     }
     input.imu.push_back(sample);
   }
+  return input;
+}
+
+}  // namespace ssf
+
+namespace ssf {
+
+RunnerInput DegradedSequence::runnerInput(std::size_t camera, bool color) const {
+  RunnerInput input;
+  input.imu = degraded_.imu;
+  const auto& frames = clean_.cameras.at(camera).frames;
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    FrameSlot slot;
+    slot.t_ns = frames[k].t_ns;
+    slot.index = k;
+    slot.present = kept < clean_index_[camera].size() && clean_index_[camera][kept] == k;
+    kept += slot.present;
+    input.frames.push_back(slot);
+  }
+  input.load_image = [this, camera, color](const FrameSlot& slot) {
+    auto pixels = std::make_shared<cv::Mat>(degradedPixels(camera, slot.index, color));
+    Image image;
+    image.width = pixels->cols;
+    image.height = pixels->rows;
+    image.channels = pixels->channels();
+    image.stride = pixels->step[0];
+    image.data = pixels->data;
+    image.owner = pixels;
+    return image;
+  };
   return input;
 }
 

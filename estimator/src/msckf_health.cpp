@@ -32,7 +32,9 @@ std::optional<std::string> checkFilterHealth(const MsckfState& state, const Msck
   if (!(d.minCoeff() > 0.0)) return "non-positive variance";
   const Eigen::VectorXd inv_std = d.cwiseSqrt().cwiseInverse();
   const Eigen::MatrixXd correlation = inv_std.asDiagonal() * state.P * inv_std.asDiagonal();
-  if (Eigen::LLT<Eigen::MatrixXd>(correlation).info() != Eigen::Success) return "covariance not positive definite";
+  // Semi-definite is legitimate (a fresh clone duplicates the IMU pose): allow round-off only.
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(correlation);
+  if (!(ldlt.vectorD().minCoeff() > -1e-8)) return "covariance not positive semi-definite";
   if (maxStd(state.P, I::kPosition) > limits.max_position_std_m) return "position covariance exploded";
   if (maxStd(state.P, I::kVelocity) > limits.max_velocity_std_mps) return "velocity covariance exploded";
   if (maxStd(state.P, I::kTheta) > limits.max_attitude_std_rad) return "attitude covariance exploded";

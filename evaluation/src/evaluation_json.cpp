@@ -3,6 +3,10 @@
 namespace ssf::evaluation {
 
 nlohmann::json toJson(const ErrorStatistics& s) {
+  if (s.count == 0) {
+    return {{"count", 0},     {"rmse", nullptr}, {"mean", nullptr}, {"median", nullptr},
+            {"std", nullptr}, {"min", nullptr},  {"max", nullptr},  {"sse", nullptr}};
+  }
   return {{"count", s.count}, {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
           {"std", s.std},     {"min", s.min},   {"max", s.max},   {"sse", s.sse}};
 }

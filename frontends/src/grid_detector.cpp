@@ -96,7 +96,8 @@ void gfttRun(const cv::Mat& gray, const cv::Mat& mask, const cv::Rect& run, cons
 
 // FAST-9 corners (non-maximum suppressed) of the cells crossed by `run`, strongest
 // response first, where the mask allows.
-void fastRun(const cv::Mat& gray, const cv::Mat& mask, const cv::Rect& run, const std::vector<cv::Rect>& cells,
+void fastRun(const cv::Mat& gray, const cv::Mat& mask, const DetectionGrid& grid, const cv::Rect& run,
+             const std::vector<cv::Rect>& cells,
              const std::vector<int>& cell_ids, const std::vector<int>& keep, const KltOptions& options,
              std::vector<Candidate>& out) {
   // FAST needs a 3 px ring around each pixel: search a padded window.
@@ -110,12 +111,11 @@ void fastRun(const cv::Mat& gray, const cv::Mat& mask, const cv::Rect& run, cons
     const int x = static_cast<int>(k.pt.x) + padded.x;
     const int y = static_cast<int>(k.pt.y) + padded.y;
     if (!run.contains(cv::Point(x, y)) || mask.at<unsigned char>(y, x) == 0) continue;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (cells[i].contains(cv::Point(x, y))) {
-        per_cell[i].push_back({cv::Point2f(static_cast<float>(x), static_cast<float>(y)), k.response, cell_ids[i]});
-        break;
-      }
-    }
+    // The run's cells are consecutive in the row.
+    const int i = grid.cellOf(cv::Point2f(static_cast<float>(x), static_cast<float>(y))) - cell_ids.front();
+    if (i < 0 || i >= static_cast<int>(cells.size())) continue;
+    per_cell[static_cast<std::size_t>(i)].push_back(
+        {cv::Point2f(static_cast<float>(x), static_cast<float>(y)), k.response, cell_ids[static_cast<std::size_t>(i)]});
   }
   for (std::size_t i = 0; i < cells.size(); ++i) keepStrongest(per_cell[i], static_cast<std::size_t>(keep[i]), out);
 }
@@ -183,7 +183,7 @@ std::vector<cv::Point2f> detectGridCorners(const cv::Mat& gray, const std::vecto
       if (options.detector == CornerDetector::kGftt) {
         gfttRun(gray, mask, run, cells, cell_ids, keep, options, candidates);
       } else {
-        fastRun(gray, mask, run, cells, cell_ids, keep, options, candidates);
+        fastRun(gray, mask, grid, run, cells, cell_ids, keep, options, candidates);
       }
     }
   }

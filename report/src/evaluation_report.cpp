@@ -71,9 +71,10 @@ Table statisticsTable(const EvaluatedRun& run, std::size_t index) {
   for (const auto& m : run.result.metrics) {
     for (int part = 0; part < 2; ++part) {
       const ErrorStatistics& s = part == 0 ? m.translation_stats : m.rotation_stats;
+      const auto value = [&s](double v) { return Cell(s.count ? v : kNaN, 5); };
       t.rows.push_back({m.name, part == 0 ? "translation" : "rotation", part == 0 ? m.translation_unit : m.rotation_unit,
-                        std::to_string(s.count), Cell(s.rmse, 5), Cell(s.mean, 5), Cell(s.median, 5), Cell(s.std, 5),
-                        Cell(s.min, 5), Cell(s.max, 5)});
+                        std::to_string(s.count), value(s.rmse), value(s.mean), value(s.median), value(s.std),
+                        value(s.min), value(s.max)});
     }
   }
   return t;

@@ -72,21 +72,22 @@ double Renderer::gainAt(double t_s) const {
          (1.0 + options_.exposure_variation * std::sin(kTwoPi * t_s / options_.exposure_period_s + exposure_phase_));
 }
 
-Eigen::Vector3d Renderer::shade(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double footprint_per_m,
-                                bool color) const {
-  const double sky = options_.sky_horizon + (options_.sky_zenith - options_.sky_horizon) * std::max(0.0, dir.z());
-  const auto hit = world_.intersect(origin, dir, options_.max_distance_m);
-  if (!hit) return Eigen::Vector3d::Constant(sky);
-  const double cos_view = std::abs(hit->normal_W.dot(dir));
-  const double footprint = hit->distance * footprint_per_m / std::max(cos_view, 0.25);
-  const Material& material = world_.materials()[static_cast<std::size_t>(hit->material)];
-  const double albedo = evaluateTexture(material, hit->uv.x(), hit->uv.y(), footprint);
-  const double light = options_.ambient + options_.diffuse * std::max(0.0, hit->normal_W.dot(light_dir_));
+double Renderer::sky(const Eigen::Vector3d& dir) const {
+  return options_.sky_horizon + (options_.sky_zenith - options_.sky_horizon) * std::max(0.0, dir.z());
+}
+
+Eigen::Vector3d Renderer::shadeHit(const RayHit& hit, const Eigen::Vector3d& dir, double footprint_per_m,
+                                   bool color) const {
+  const double cos_view = std::abs(hit.normal_W.dot(dir));
+  const double footprint = hit.distance * footprint_per_m / std::max(cos_view, 0.25);
+  const Material& material = world_.materials()[static_cast<std::size_t>(hit.material)];
+  const double albedo = evaluateTexture(material, hit.uv.x(), hit.uv.y(), footprint);
+  const double light = options_.ambient + options_.diffuse * std::max(0.0, hit.normal_W.dot(light_dir_));
   Eigen::Vector3d radiance = color ? Eigen::Vector3d(albedo * light * material.tint)
                                    : Eigen::Vector3d::Constant(albedo * light *
-                                                               tint_luma_[static_cast<std::size_t>(hit->material)]);
+                                                               tint_luma_[static_cast<std::size_t>(hit.material)]);
   if (options_.haze_distance_m > 0.0) {
-    const double keep = std::exp(-hit->distance / options_.haze_distance_m);
+    const double keep = std::exp(-hit.distance / options_.haze_distance_m);
     radiance = keep * radiance + (1.0 - keep) * Eigen::Vector3d::Constant(options_.sky_horizon);
   }
   return radiance;
@@ -102,18 +103,45 @@ cv::Mat Renderer::render(const SE3& T_W_C, double t_s, std::uint64_t frame_index
   const double inv_gamma = 1.0 / options_.gamma;
   const std::uint64_t noise_seed = mix64(options_.seed ^ mix64(frame_index + 0x5EEDULL));
   cv::Mat image(k.height, k.width, color ? CV_8UC3 : CV_8UC1);
+  std::vector<std::optional<RayHit>> hits(static_cast<std::size_t>(rays_per_pixel));
+  std::vector<Eigen::Vector3d> dirs(static_cast<std::size_t>(rays_per_pixel));
   for (int y = 0; y < k.height; ++y) {
     auto* row = image.ptr<std::uint8_t>(y);
     for (int x = 0; x < k.width; ++x) {
       const std::size_t pixel = static_cast<std::size_t>(y) * k.width + x;
       const float* ray = &rays_[pixel * rays_per_pixel * 3];
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      double sub_footprint = 0.0;
+      bool one_surface = true;
       for (int s = 0; s < rays_per_pixel; ++s, ray += 3) {
         const Eigen::Vector3d d_C(ray[0], ray[1], ray[2]);
-        const Eigen::Vector3d d_W = R * d_C;
-        sum += shade(origin, d_W, footprint_per_m_ / d_C.z(), color);
+        dirs[s] = R * d_C;
+        sub_footprint += footprint_per_m_ / d_C.z();
+        hits[s] = world_.intersect(origin, dirs[s], options_.max_distance_m);
+        one_surface = one_surface && hits[s] && hits[s]->primitive == hits[0]->primitive &&
+                      hits[s]->normal_W == hits[0]->normal_W;
       }
-      const Eigen::Vector3d radiance = sum / rays_per_pixel;
+      sub_footprint /= rays_per_pixel;
+      Eigen::Vector3d radiance = Eigen::Vector3d::Zero();
+      if (one_surface) {
+        // All sub-rays on one face: the texture is band-limited to the whole pixel anyway,
+        // so shade once at the mean hit (supersampling matters at silhouettes only).
+        RayHit mean = *hits[0];
+        Eigen::Vector3d mean_dir = dirs[0];
+        for (int s = 1; s < rays_per_pixel; ++s) {
+          mean.uv += hits[s]->uv;
+          mean.distance += hits[s]->distance;
+          mean_dir += dirs[s];
+        }
+        mean.uv /= rays_per_pixel;
+        mean.distance /= rays_per_pixel;
+        radiance = shadeHit(mean, mean_dir.normalized(), S * sub_footprint, color);
+      } else {
+        for (int s = 0; s < rays_per_pixel; ++s) {
+          radiance += hits[s] ? shadeHit(*hits[s], dirs[s], sub_footprint, color)
+                              : Eigen::Vector3d::Constant(sky(dirs[s]));
+        }
+        radiance /= rays_per_pixel;
+      }
       const std::uint64_t h = mix64(noise_seed + pixel);
       const double noise = options_.pixel_noise_std * hashNormal(h);
       auto toDn = [&](double value) {

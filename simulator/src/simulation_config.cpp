@@ -110,7 +110,7 @@ class Section {
 
   Section section(const std::string& key) {
     const YAML::Node v = take(key);
-    return Section(v ? v : YAML::Node(), prefix_ + key + ".", file_);
+    return Section(v ? v : YAML::Node(YAML::NodeType::Null), prefix_ + key + ".", file_);
   }
 
   /// Throws on a key that no read() asked for (a typo must not be ignored silently).
@@ -134,12 +134,18 @@ class Section {
   }
 
  private:
+  /// The key's value, or an invalid node (false in a boolean test) when absent or null.
   YAML::Node take(const std::string& key) {
     known_.insert(key);
-    if (!node_ || !node_.IsMap()) return YAML::Node();
+    if (!node_ || !node_.IsMap()) return absent();
     YAML::Node v = node_[key];
-    if (!v || v.IsNull()) return YAML::Node();
+    if (!v || v.IsNull()) return absent();
     return v;
+  }
+  /// yaml-cpp's "zombie" node: operator! is true for it, unlike a default (null) node.
+  static YAML::Node absent() {
+    static const YAML::Node empty_map(YAML::NodeType::Map);
+    return empty_map["absent"];
   }
 
   YAML::Node node_;
@@ -279,6 +285,7 @@ SimulationConfig defaultSimulationConfig(MotionProfile profile) {
   c.profile = profile;
   switch (profile) {
     case MotionProfile::kCar:
+      c.duration_s = 60.0;
       c.imu.noise.rate_hz = 100.0;
       c.camera.rate_hz = 10.0;
       c.camera.horizontal_fov_deg = 80.0;
@@ -297,6 +304,7 @@ SimulationConfig defaultSimulationConfig(MotionProfile profile) {
       c.render.max_distance_m = 100.0;
       break;
     case MotionProfile::kHandheld:
+      c.duration_s = 60.0;
       c.imu.noise.rate_hz = 100.0;
       c.camera.rate_hz = 10.0;
       c.camera.horizontal_fov_deg = 85.0;

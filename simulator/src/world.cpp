@@ -95,7 +95,7 @@ void World::finalize(double cell_size_m) {
   for (const auto& b : bounds) all.extend(b);
   const Eigen::Vector2d size = all.sizes().cwiseMax(1e-3);
   if (cell_size_m <= 0.0) {
-    // Twice the median primitive size: small things share few cells, and big ones span a
+    // Twice the 30th-percentile primitive size: small things share few cells, and big ones span a
     // handful. (Sizing by the bounding area fails for long thin worlds such as a route.)
     std::vector<double> extents;
     for (const auto& b : bounds) extents.push_back(b.sizes().maxCoeff());

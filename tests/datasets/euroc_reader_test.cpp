@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "euroc_fixture.h"
+#include "ssf/datasets/dataset.h"
 #include "ssf/datasets/euroc.h"
 #include "ssf/estimator/input_error.h"
 
@@ -231,6 +232,13 @@ TEST(EurocReader, RejectsImageListedButAbsent) {
   expectError(fixture, fixture.cameraCsv(), 3, "filename", "listed but absent");
 }
 
+TEST(EurocReader, RejectsAbsoluteImagePath) {
+  EurocFixture fixture;
+  fixture.camera_rows[1] = "1050000000,/etc/hostname";
+  fixture.write("euroc_image_absolute");
+  expectError(fixture, fixture.cameraCsv(), 3, "filename", "must be relative to data/");
+}
+
 TEST(EurocReader, RejectsCameraRowWithoutFilename) {
   EurocFixture fixture;
   fixture.camera_rows[2] = "1100000000";
@@ -280,6 +288,34 @@ TEST(EurocReader, RejectsNonUnitGroundTruthQuaternion) {
   fixture.gt_rows[0] = "1000000000,0.1,0.2,0.3,0,0,0,0,0.01,0.02,0.03,-0.002,0.02,0.07,-0.01,0.06,0.03";
   fixture.write("euroc_gt_zero_quaternion");
   expectError(fixture, fixture.groundTruthCsv(), 2, "q_RS_w", "norm");
+}
+
+// --- readDataset: the layout is recognised from the folder -------------------------------
+
+TEST(ReadDataset, RecognisesEurocAsl) {
+  EurocFixture fixture;
+  fixture.write("dataset_euroc");
+  EXPECT_EQ(detectDataset(fixture.root), DatasetKind::kEurocAsl);
+  EXPECT_EQ(detectDataset(fixture.mav0), DatasetKind::kEurocAsl);
+  EXPECT_EQ(readDataset(fixture.root).imu.size(), 5u);
+}
+
+TEST(ReadDataset, RecognisesKittiRawByItsFolders) {
+  const fs::path drive = test::makeTempDir("dataset_kitti") / "2011_09_26_drive_0001_sync";
+  fs::create_directories(drive / "oxts");
+  EXPECT_FALSE(detectDataset(drive).has_value());  // oxts/ alone is not a drive
+  fs::create_directories(drive / "image_02");
+  EXPECT_EQ(detectDataset(drive), DatasetKind::kKittiRaw);
+}
+
+TEST(ReadDataset, RejectsUnknownLayoutAndMissingPath) {
+  const fs::path empty = test::makeTempDir("dataset_unknown");
+  InputError e = captureInputError([&] { readDataset(empty); });
+  EXPECT_EQ(fs::path(e.file()), empty);
+  EXPECT_NE(e.problem().find("not a known dataset layout"), std::string::npos) << e.what();
+  e = captureInputError([&] { readDataset(empty / "absent"); });
+  EXPECT_EQ(fs::path(e.file()), empty / "absent");
+  EXPECT_NE(e.problem().find("no such file"), std::string::npos) << e.what();
 }
 
 }  // namespace

@@ -192,3 +192,41 @@ TEST(DegradedSequence, SecondCameraGetsTheLabelOfItsFrameScaled) {
 
 }  // namespace
 }  // namespace ssf
+
+namespace ssf {
+namespace {
+
+TEST(DegradedSequence, RunnerInputKeepsASlotPerFrameAndLoadsDegradedPixels) {
+  DegradationConfig config;
+  config.seed = 12;
+  config.missing_image.event.probability = 0.25;
+  config.blur_noise.event.probability = 0.5;
+  config.blur_noise.sigma_px = 4.0;
+  config.missing_imu.event.probability = 0.25;
+  const Sequence clean = smallSequence(30);
+  const DegradedSequence d(clean, config);
+  const RunnerInput input = d.runnerInput(0);
+  ASSERT_EQ(input.frames.size(), 30u);
+  EXPECT_EQ(input.imu.size(), d.degraded().imu.size());
+  EXPECT_LT(input.imu.size(), clean.imu.size());
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < 30; ++k) {
+    const FrameSlot& slot = input.frames[k];
+    EXPECT_EQ(slot.t_ns, clean.cameras[0].frames[k].t_ns);
+    EXPECT_EQ(slot.index, k);
+    EXPECT_EQ(slot.present, !d.labels()[k].has(DegradationKind::kMissingImage));
+    if (!slot.present) continue;
+    const Image image = input.load_image(slot);
+    const cv::Mat expected = d.loadImage(0, kept++);
+    ASSERT_EQ(image.width, expected.cols);
+    ASSERT_EQ(image.height, expected.rows);
+    ASSERT_EQ(image.channels, 1);
+    const cv::Mat view(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.data), image.stride);
+    EXPECT_EQ(cv::countNonZero(view != expected), 0) << "frame " << k;
+  }
+  EXPECT_EQ(kept, d.degraded().cameras[0].frames.size());
+  EXPECT_LT(kept, 28u);
+}
+
+}  // namespace
+}  // namespace ssf

@@ -29,3 +29,15 @@ ssf_add_gtest(NAME estimator_static_init_real_data_test
   SOURCES static_init_real_data_test.cpp
   LINK ssf::estimator ssf::datasets
   LABELS estimator real_data)
+
+# MSCKF: triangulation, measurement Jacobians/nullspace/compression, and the
+# feature-level simulation (drift, NEES, outliers, missing frames, IMU gaps, divergence).
+ssf_add_gtest(NAME estimator_triangulation_test
+  SOURCES triangulation_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)
+
+ssf_add_gtest(NAME estimator_msckf_update_test
+  SOURCES msckf_update_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)

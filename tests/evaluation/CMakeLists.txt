@@ -42,3 +42,10 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(evaluation_kitti_devkit_crosscheck PROPERTIES LABELS "evaluation;cli" SKIP_RETURN_CODE 77
     PASS_REGULAR_EXPRESSION "AGREE\n" FAIL_REGULAR_EXPRESSION "DISAGREE")
 endif()
+
+# Labels split every metric; the report folder gets its page, tables and figures.
+add_test(NAME evaluation_cli_labels_and_report
+  COMMAND $<TARGET_FILE:ssf> evaluate --gt ${_eval_data}/gt_100s.tum --est ${_eval_data}/est_102s.tum
+          --labels ${_eval_data}/est_102s_labels.csv --kitti-lengths 1 2 --report ${CMAKE_CURRENT_BINARY_DIR}/cli_report)
+set_tests_properties(evaluation_cli_labels_and_report PROPERTIES LABELS "evaluation;cli"
+  PASS_REGULAR_EXPRESSION "per degradation.*blur_noise.*clean.*occlusion.*wrote report [^\n]*report.html")

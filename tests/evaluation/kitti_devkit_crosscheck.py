@@ -34,7 +34,13 @@ def mul(a, b):
 
 
 def inv(T):
-    R = [[T[j][i] for j in range(3)] for i in range(3)]  # transpose
+    """The general inverse (the devkit's Matrix::inv), not the transpose: KITTI's
+    printed rotations are orthonormal only to ~1e-7."""
+    a = [row[:3] for row in T[:3]]
+    det = (a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+           a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]))
+    R = [[(a[(j + 1) % 3][(i + 1) % 3] * a[(j + 2) % 3][(i + 2) % 3] -
+           a[(j + 1) % 3][(i + 2) % 3] * a[(j + 2) % 3][(i + 1) % 3]) / det for j in range(3)] for i in range(3)]
     t = [-sum(R[i][k] * T[k][3] for k in range(3)) for i in range(3)]
     return [R[0] + [t[0]], R[1] + [t[1]], R[2] + [t[2]], [0.0, 0.0, 0.0, 1.0]]
 
@@ -117,6 +123,7 @@ def main():
     ours_r = result["kitti"]["r_rel_deg_per_100m"] / 100.0 * math.pi / 180.0
     print("devkit (python):  %f %f  (%d segments)" % (t_err, r_err, n))
     print("ssf evaluate:     %f %f  (%d segments)" % (ours_t, ours_r, result["kitti"]["segments"]))
+    print("relative difference: t %.2e, r %.2e" % (abs(ours_t - t_err) / t_err, abs(ours_r - r_err) / r_err))
     ok = ("%f %f" % (t_err, r_err)) == ("%f %f" % (ours_t, ours_r)) and n == result["kitti"]["segments"]
     # The paper's per-frame MAE: mean |t(dGT^-1 dEST)| and mean angle over consecutive frames.
     t_abs = r_abs = 0.0

@@ -9,5 +9,6 @@ ssf_add_gtest(NAME frontends_klt_test
     klt_tracker_synthetic_test.cpp
     klt_tracker_euroc_test.cpp
     track_drawing_test.cpp
+    tracker_config_test.cpp
   LINK ssf::frontends ssf::datasets opencv_core opencv_imgproc opencv_calib3d
   LABELS frontends unit)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <vector>
@@ -123,6 +124,7 @@ TEST(KltTrackerSynthetic, ForwardBackwardCheckDropsTracksWithoutATrueMatch) {
         EXPECT_LT(error.norm(), 0.1) << "id " << f.id;
       }
     }
+    std::printf("DBG fb %d bad %d good %d rejected %d\n", int(with_check), bad, good, b.stats.rejected_fb);
     if (with_check) {
       // A wrong match that happens to be consistent both ways can pass (RANSAC is the
       // next line of defence); most must not.
@@ -292,6 +294,7 @@ TEST(KltTrackerSynthetic, EqualizationRecoversTracksOnALowContrastImage) {
     return tracker.track(kFramePeriodNs, low1).stats.tracked;
   };
   const int raw = carried(ImageEqualization::kNone);
+  std::printf("DBG raw %d hist %d clahe %d\n", raw, carried(ImageEqualization::kHistogram), carried(ImageEqualization::kClahe));
   EXPECT_GT(carried(ImageEqualization::kHistogram), raw + 50);
   EXPECT_GT(carried(ImageEqualization::kClahe), raw + 50);
 }

@@ -48,6 +48,10 @@ void printSummary(const DegradedSequence& degraded) {
 }
 
 int runDegrade(const DegradeOptions& options) {
+  // Fail before the (long) work rather than after it.
+  if (std::filesystem::exists(options.output)) {
+    throw InputError(options.output, 0, "", "output already exists; choose a new folder or remove it");
+  }
   const DegradationConfig config = effectiveConfig(options);
   std::cout << "# effective degradation config\n" << toYaml(config);
 

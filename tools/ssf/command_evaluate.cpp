@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -67,6 +68,8 @@ Trajectory load(const std::string& path, TrajectoryFormat format, const std::str
   return readTrajectory(path, format, times_path);
 }
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 std::string cell(double value, const char* pattern = "%10.4f") {
   if (std::isnan(value)) return "       n/a";
   char buffer[64];
@@ -82,7 +85,8 @@ void printTable(std::ostream& out, const evaluation::EvaluationResult& r) {
       const auto& s = part == 0 ? m.translation_stats : m.rotation_stats;
       std::snprintf(line, sizeof(line), "%-20s %-12s %-9s %6zu %s %s %s %s\n", m.name.c_str(),
                     part == 0 ? "translation" : "rotation", (part == 0 ? m.translation_unit : m.rotation_unit).c_str(),
-                    s.count, cell(s.rmse).c_str(), cell(s.mean).c_str(), cell(s.median).c_str(), cell(s.max).c_str());
+                    s.count, cell(s.count ? s.rmse : kNaN).c_str(), cell(s.count ? s.mean : kNaN).c_str(),
+                    cell(s.count ? s.median : kNaN).c_str(), cell(s.count ? s.max : kNaN).c_str());
       out << line;
     }
   }
@@ -151,7 +155,7 @@ int run(const EvaluateCliOptions& o) {
                             toString(est_format) + "); alignment: " + o.align + "."};
     const report::Document doc = report::buildEvaluationReport({{o.name, result}}, report_options);
     const report::WrittenReport written = report::writeReport(doc, o.report);
-    std::cout << "wrote report " << written.html << " (" << written.figures.size() << " figures)\n";
+    std::cout << "wrote report " << written.html.string() << " (" << written.figures.size() << " figures)\n";
     for (const auto& problem : written.plot_problems) std::cerr << "ssf evaluate: warning: " << problem << "\n";
   }
   return 0;

@@ -26,7 +26,10 @@
 // timestamp repeats an earlier one (the first in file order is kept); KittiRawReport says
 // how many were moved or dropped. Camera timestamps must be strictly increasing.
 //
-// Every problem is an InputError naming the file, the line and the field.
+// Every problem is an InputError naming the file, the line and the field, including
+// values outside physical ranges (|lat| >= 90 deg, angles beyond 2 pi rad, altitude beyond
+// 1e6 m, extrinsic translations beyond 1 km, focal lengths outside [1, 1e6] px, rotation
+// matrices off orthonormal by more than 1e-3).
 #include <array>
 #include <filesystem>
 #include <optional>

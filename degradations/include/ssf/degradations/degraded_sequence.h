@@ -2,11 +2,15 @@
 // A degraded view of a clean Sequence, computed on the fly: no copy of the images.
 //
 // How a missing measurement reaches each consumer:
-//  - Estimators (MSCKF, sliding window): a missing image is *no frame at all* — the
-//    frame is absent from degraded().cameras[c].frames, exactly as a dropped frame of
-//    a real driver; a missing IMU window is a *gap* in degraded().imu (the samples
-//    in (t_{k-1}, t_k] are gone), which the estimator must bridge as it would a real
-//    IMU dropout.
+//  - Estimators (MSCKF, sliding window), through runnerInput(): a missing image is a
+//    frame slot with no pixels (FrameSlot::present = false, so FrameInput::image is
+//    empty) — the estimator gets no image but still records a pose at that time, so
+//    every frame of the clean sequence can be evaluated. A missing IMU window is a
+//    *gap* in the IMU stream (the samples in (t_{k-1}, t_k] are gone), which the
+//    estimator bridges as it would a real IMU dropout.
+//  - The degraded Sequence (degraded(), and the folder `ssf degrade` writes): a missing
+//    image is *no frame at all* — absent from cameras[c].frames and data.csv, exactly
+//    as a frame a real driver dropped; labels.csv says which.
 //  - The network needs a fixed-shape input for every frame pair, so networkInput(k)
 //    feeds a missing image as an all-zero image of the frame's size and a missing
 //    IMU window as zero gyro and accelerometer at the clean window's sample times,
@@ -23,6 +27,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ssf/datasets/sequence.h"
+#include "ssf/estimator/runner.h"
 #include "ssf/degradations/degradation_config.h"
 #include "ssf/degradations/labels.h"
 
@@ -62,7 +67,15 @@ class DegradedSequence {
   /// The network's view of clean cam0 frame k (see the header comment).
   NetworkFrameInput networkInput(std::size_t k, bool color = false) const;
 
+  /// Input for runEstimator(): the degraded IMU, one slot per clean frame of `camera`
+  /// (missing ones with present = false) and a loader of degraded pixels. The loader
+  /// refers to this object, which must outlive the returned input. ground_truth_state
+  /// is left empty for the caller to fill.
+  RunnerInput runnerInput(std::size_t camera = 0, bool color = false) const;
+
  private:
+  cv::Mat degradedPixels(std::size_t camera, std::size_t clean_index, bool color) const;
+
   Sequence clean_;
   DegradationConfig config_;
   std::vector<FrameLabel> labels_;

@@ -10,7 +10,7 @@
 namespace ssf {
 
 /// Why the state is unusable, or nullopt when it is healthy. Checks, in order: finite
-/// state and covariance, positive variances, positive definiteness (Cholesky of the
+/// state and covariance, positive variances, positive semi-definiteness (LDLT of the
 /// correlation matrix), standard deviations and speed/bias magnitudes against `limits`.
 std::optional<std::string> checkFilterHealth(const MsckfState& state, const MsckfDivergenceOptions& limits);
 

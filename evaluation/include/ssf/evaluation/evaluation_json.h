@@ -1,7 +1,8 @@
 #pragma once
 // JSON form of an evaluation (what `ssf evaluate --json` writes and the report embeds).
 // Statistics objects carry evo's keys: count, rmse, mean, median, std, min, max, sse.
-// NaN (e.g. KITTI numbers of a too-short sequence) becomes null.
+// NaN (e.g. KITTI numbers of a too-short sequence) and the statistics of an empty
+// series (count 0) become null.
 #include <nlohmann/json.hpp>
 
 #include "ssf/evaluation/evaluate.h"

@@ -20,19 +20,19 @@ enum class ImageEqualization {
 struct KltOptions {
   // Feature budget and grid.
   int max_features = 200;          ///< feature budget: never more tracks than this per frame [features], >= 1
-  int cell_size_px = 40;           ///< edge of the square detection grid cells [px], >= 4
+  int cell_size_px = 32;           ///< edge of the square detection grid cells [px], >= 4
   double min_distance_px = 15.0;   ///< new corners keep at least this distance to every feature [px], >= 0
   int border_px = 12;              ///< no detection and no tracks closer than this to the image edge [px], >= 0;
                                    ///< keep it above lk_window_px / 2: windows reaching past the edge bias the flow
 
   // Corner detection.
-  CornerDetector detector = CornerDetector::kGftt;
+  CornerDetector detector = CornerDetector::kFast;  ///< FAST: about 4x cheaper than GFTT at 752x480
   double gftt_quality = 0.01;      ///< min eigenvalue relative to the best corner of the cell [-], (0, 1]
   int gftt_block_size = 3;         ///< neighbourhood of the structure tensor [px], odd, >= 3
   int fast_threshold = 10;         ///< FAST intensity difference [grey levels], 1..254
 
   // Pyramidal Lucas-Kanade.
-  int lk_window_px = 21;           ///< edge of the square LK window [px], odd, >= 5
+  int lk_window_px = 15;           ///< edge of the square LK window [px], odd, >= 5
   int lk_pyramid_levels = 3;       ///< pyramid levels above the full image (OpenCV maxLevel) [-], 0..8
   int lk_max_iterations = 30;      ///< Gauss-Newton iterations per level [-], >= 1
   double lk_epsilon_px = 0.01;     ///< stop iterating once the update is below this [px], > 0
@@ -52,7 +52,17 @@ struct KltOptions {
   int clahe_tiles = 8;             ///< CLAHE tiles per image side [-], >= 1
 };
 
-/// Throws std::invalid_argument naming the first field out of range, with its value.
+/// A field out of range: its name in KltOptions (and in the YAML form) and what is wrong.
+struct OptionProblem {
+  std::string field;
+  std::string problem;
+};
+
+/// The first field out of range, or nullopt when every field is valid.
+std::optional<OptionProblem> findKltOptionsProblem(const KltOptions& options);
+
+/// Throws std::invalid_argument "KltOptions.<field> = <value>: expected ..." for the
+/// first field out of range.
 void validateKltOptions(const KltOptions& options);
 
 /// "gftt" | "fast".

@@ -58,9 +58,9 @@ class Renderer {
   const CameraModel& camera() const { return camera_; }
 
  private:
-  /// Linear radiance (gray or RGB) of one ray.
-  Eigen::Vector3d shade(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double footprint_per_m,
-                        bool color) const;
+  /// Linear radiance (gray or RGB) of a surface hit seen along `dir`.
+  Eigen::Vector3d shadeHit(const RayHit& hit, const Eigen::Vector3d& dir, double footprint_per_m, bool color) const;
+  double sky(const Eigen::Vector3d& dir) const;
 
   const World& world_;
   CameraModel camera_;
