@@ -1,4 +1,3 @@
-include(GoogleTest)
 find_package(GTest REQUIRED)
 
 # Small helpers every suite shares (where the real data lives, temp folders).
@@ -14,7 +13,11 @@ function(ssf_add_gtest)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES;LINK;LABELS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LINK} ssf_test_support GTest::gtest_main GTest::gmock ssf_warnings)
-  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${ARG_LABELS}")
+  # One ctest entry per binary: each process pays ~0.5 s of shared-library
+  # start-up (OpenCV pulls in ~140 libraries), so per-case discovery would cost
+  # minutes. Failures still name the failing gtest cases in the output.
+  add_test(NAME ${ARG_NAME} COMMAND ${ARG_NAME} --gtest_color=no)
+  set_tests_properties(${ARG_NAME} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 900)
 endfunction()
 
 add_subdirectory(estimator)

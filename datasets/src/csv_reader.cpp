@@ -2,7 +2,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 
 #include "ssf/estimator/input_error.h"
 
@@ -80,13 +79,15 @@ std::int64_t CsvReader::int64(std::size_t i, std::string_view name) const {
 
 double CsvReader::number(std::size_t i, std::string_view name) const {
   const std::string_view s = text(i);
-  // strtod needs a terminated string; fields are short.
-  const std::string copy(s);
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(copy.c_str(), &end);
-  if (copy.empty() || end != copy.c_str() + copy.size()) fail(name, "'" + copy + "' is not a number");
-  if (!std::isfinite(value) || errno == ERANGE) fail(name, "'" + copy + "' is not finite");
+  // from_chars: locale-independent, no copy, and exact (round-to-nearest) like strtod.
+  std::string_view digits = s;
+  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (digits.empty() || end != digits.data() + digits.size() || ec == std::errc::invalid_argument) {
+    fail(name, "'" + std::string(s) + "' is not a number");
+  }
+  if (ec == std::errc::result_out_of_range || !std::isfinite(value)) fail(name, "'" + std::string(s) + "' is out of range or not finite");
   return value;
 }
 

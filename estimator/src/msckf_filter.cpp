@@ -97,21 +97,18 @@ MsckfFrameReport MsckfFilter::feedFrame(TimestampNs t_cam_ns, const FrameObserva
     track.observations[t_cam_ns] = obs.xy;
   }
 
-  // Tracks that ended: use them now or never.
-  std::vector<std::uint64_t> ended;
+  // One update with the tracks that ended (use them now or never) and, when the
+  // window is over-full, the tracks seen by the oldest clone, which goes next.
+  std::vector<std::uint64_t> ended, candidates;
+  const bool marginalize = static_cast<int>(state_.clones.size()) > options_.max_clones;
+  const TimestampNs oldest = state_.clones.front().t_cam_ns;
   for (const auto& [id, track] : tracks_) {
     if (!seen.count(id)) ended.push_back(id);
+    if (!seen.count(id) || (marginalize && track.observations.count(oldest))) candidates.push_back(id);
   }
-  update(ended, &report);
+  update(candidates, &report);
   for (const std::uint64_t id : ended) tracks_.erase(id);
-
-  if (static_cast<int>(state_.clones.size()) > options_.max_clones) {
-    const TimestampNs oldest = state_.clones.front().t_cam_ns;
-    std::vector<std::uint64_t> in_oldest;
-    for (const auto& [id, track] : tracks_) {
-      if (track.observations.count(oldest)) in_oldest.push_back(id);
-    }
-    update(in_oldest, &report);
+  if (marginalize) {
     state_.marginalizeClone(0);
     for (auto it = tracks_.begin(); it != tracks_.end();) {
       it->second.observations.erase(oldest);

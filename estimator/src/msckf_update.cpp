@@ -119,11 +119,9 @@ bool ekfUpdate(MsckfState& state, const Eigen::MatrixXd& H, const Eigen::VectorX
   if (llt.info() != Eigen::Success) return false;
   const Eigen::MatrixXd K = llt.solve(PHt.transpose()).transpose();
   const Eigen::VectorXd dx = K * r;
-  // Joseph form keeps P symmetric positive semi-definite under round-off.
-  Eigen::MatrixXd IKH = -K * H;
-  IKH.diagonal().array() += 1.0;
-  Eigen::MatrixXd P = IKH * state.P * IKH.transpose() + sigma2 * K * K.transpose();
-  state.P = 0.5 * (P + P.transpose());
+  // P - K S K^T = P - K (P H^T)^T, symmetrized (cheaper than Joseph's form at equal accuracy here).
+  state.P.noalias() -= K * PHt.transpose();
+  state.P = 0.5 * (state.P + state.P.transpose()).eval();
   state.correct(dx);
   return true;
 }

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <set>
 #include <vector>
@@ -124,7 +123,6 @@ TEST(KltTrackerSynthetic, ForwardBackwardCheckDropsTracksWithoutATrueMatch) {
         EXPECT_LT(error.norm(), 0.1) << "id " << f.id;
       }
     }
-    std::printf("DBG fb %d bad %d good %d rejected %d\n", int(with_check), bad, good, b.stats.rejected_fb);
     if (with_check) {
       // A wrong match that happens to be consistent both ways can pass (RANSAC is the
       // next line of defence); most must not.
@@ -139,6 +137,77 @@ TEST(KltTrackerSynthetic, ForwardBackwardCheckDropsTracksWithoutATrueMatch) {
     EXPECT_GE(good, 50);
   }
   EXPECT_GE(bad_without_check, 10) << "the pair should produce wrong LK tracks to reject";
+}
+
+// Two frames of a camera translating along x over two depth layers (background moves
+// 3 px, a nearer rectangle 6 px: parallax, one epipolar geometry with horizontal lines)
+// and an independently moving object (3 px right and 3 px down) that breaks it. Integer
+// shifts, so frames are exact copies of texture blocks.
+struct ParallaxScene {
+  cv::Mat frame0, frame1;
+  cv::Rect near{40, 60, 160, 200};
+  cv::Rect object{300, 80, 120, 150};
+  ParallaxScene() {
+    const cv::Mat background = test::texturedImage(kWidth + 200, kHeight + 200, 101);
+    const cv::Mat near_texture = test::texturedImage(kWidth, kHeight, 102);
+    const cv::Mat object_texture = test::texturedImage(kWidth, kHeight, 103);
+    for (const int k : {0, 1}) {
+      cv::Mat frame = background(cv::Rect(100 - 3 * k, 100, kWidth, kHeight)).clone();
+      near_texture(near).copyTo(frame(near + cv::Point(6 * k, 0)));
+      object_texture(object).copyTo(frame(object + cv::Point(3 * k, 3 * k)));
+      (k == 0 ? frame0 : frame1) = frame;
+    }
+  }
+  enum class Layer { kBackground, kNear, kObject, kEdge };
+  // Layer of a frame-0 pixel; kEdge within 20 px of a layer boundary (mixed windows).
+  Layer layerOf(const Eigen::Vector2d& uv) const {
+    auto grown = [](const cv::Rect& r, int m) { return cv::Rect(r.x - m, r.y - m, r.width + 2 * m, r.height + 2 * m); };
+    for (const cv::Rect& r : {near, object}) {
+      if (inside(uv, grown(r, 20)) && !inside(uv, grown(r, -20))) return Layer::kEdge;
+    }
+    if (inside(uv, near)) return Layer::kNear;
+    if (inside(uv, object)) return Layer::kObject;
+    return Layer::kBackground;
+  }
+};
+
+TEST(KltTrackerSynthetic, RansacRejectsTracksOffTheEpipolarGeometry) {
+  const ParallaxScene scene;
+  using Layer = ParallaxScene::Layer;
+  std::map<Layer, int> kept_without_ransac;
+  for (const bool with_ransac : {false, true}) {
+    KltOptions options;
+    options.ransac = with_ransac;
+    KltTracker tracker(options, test::pinholeCamera(kWidth, kHeight));
+    const TrackedFrame a = tracker.track(0, scene.frame0);
+    const TrackedFrame b = tracker.track(kFramePeriodNs, scene.frame1);
+    const auto before = byId(a);
+    std::map<Layer, int> kept;
+    for (const TrackedFeature& f : b.features) {
+      const auto it = before.find(f.id);
+      if (it == before.end()) continue;
+      const Layer layer = scene.layerOf(it->second.uv);
+      ++kept[layer];
+      const Eigen::Vector2d shift = f.uv - it->second.uv;
+      // Every track that passed the forward-backward check is a true track of its layer.
+      const std::map<Layer, Eigen::Vector2d> true_shift = {
+          {Layer::kBackground, {3, 0}}, {Layer::kNear, {6, 0}}, {Layer::kObject, {3, 3}}};
+      if (layer != Layer::kEdge) {
+        EXPECT_LT((shift - true_shift.at(layer)).norm(), 0.1) << "id " << f.id;
+      }
+    }
+    if (!with_ransac) {
+      kept_without_ransac = kept;
+      EXPECT_GE(kept[Layer::kObject], 8) << "the moving object must carry tracks for RANSAC to reject";
+      EXPECT_GE(kept[Layer::kNear], 15);
+      EXPECT_EQ(b.stats.rejected_ransac, 0);
+    } else {
+      EXPECT_EQ(kept[Layer::kObject], 0) << "tracks of the moving object survived RANSAC";
+      EXPECT_EQ(kept[Layer::kBackground], kept_without_ransac[Layer::kBackground]) << "inliers rejected";
+      EXPECT_EQ(kept[Layer::kNear], kept_without_ransac[Layer::kNear]) << "parallax inliers rejected";
+      EXPECT_GE(b.stats.rejected_ransac, kept_without_ransac[Layer::kObject]);
+    }
+  }
 }
 
 TEST(KltTrackerSynthetic, RefillsOnlyCellsThatLostTheirFeatures) {
@@ -294,7 +363,6 @@ TEST(KltTrackerSynthetic, EqualizationRecoversTracksOnALowContrastImage) {
     return tracker.track(kFramePeriodNs, low1).stats.tracked;
   };
   const int raw = carried(ImageEqualization::kNone);
-  std::printf("DBG raw %d hist %d clahe %d\n", raw, carried(ImageEqualization::kHistogram), carried(ImageEqualization::kClahe));
   EXPECT_GT(carried(ImageEqualization::kHistogram), raw + 50);
   EXPECT_GT(carried(ImageEqualization::kClahe), raw + 50);
 }

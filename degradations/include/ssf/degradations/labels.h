@@ -35,7 +35,7 @@ std::optional<DegradationKind> degradationKindFromString(const std::string& name
 
 struct AppliedDegradation {
   DegradationKind kind;
-  std::map<std::string, double> parameters;  ///< e.g. {"sigma", 3.75}; units in the kind's docs
+  std::map<std::string, double> parameters;  ///< e.g. {"sigma_x", 3.75}; keys and units: degradation_plan.h
 };
 
 struct FrameLabel {

@@ -79,7 +79,7 @@ class ChiSquareGate {
 void compressMeasurement(Eigen::MatrixXd& H, Eigen::VectorXd& r);
 
 /// EKF update with isotropic measurement noise sigma2: K = P H^T S^-1, x (+)= K r,
-/// P <- (I - K H) P (I - K H)^T + sigma2 K K^T (Joseph form). Returns false (and leaves
+/// P <- P - K S K^T, symmetrized. Returns false (and leaves
 /// the state unchanged) when S is not positive definite.
 bool ekfUpdate(MsckfState& state, const Eigen::MatrixXd& H, const Eigen::VectorXd& r, double sigma2);
 
