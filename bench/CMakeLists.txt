@@ -14,3 +14,7 @@ target_compile_definitions(ssf_klt_bench PRIVATE SSF_SHARED_DATA_DIR="${SSF_SHAR
 # Degradations on the fly: ms per 752x480 / 512x256 frame (occlusion, blur + noise), IMU pass per flight.
 add_executable(ssf_degradations_bench degradations_bench.cpp)
 target_link_libraries(ssf_degradations_bench PRIVATE ssf::degradations benchmark::benchmark ssf_warnings)
+
+# Simulator rendering: frames per second at 256x128 and 752x480 per profile, one thread.
+add_executable(ssf_render_bench render_bench.cpp)
+target_link_libraries(ssf_render_bench PRIVATE ssf::simulator benchmark::benchmark ssf_warnings)

@@ -6,6 +6,8 @@
 //  - Still256x128 / Moving256x128: the frames downscaled to 256x128 (network input size).
 //  - Detect752:  a tracker reset before every frame: pyramid + full detection only.
 //  - *Gftt:      the same with Shi-Tomasi corners instead of FAST (the default).
+//  - Stage*:     the steps of one 752x480 frame alone (150 features), to see where the
+//                time goes: pyramid, forward LK, backward check, RANSAC, full detection.
 // Run: ssf_klt_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Data from $SSF_SHARED_DATA or ../shared/data; skipped with a message when absent.
 #include <cmath>
@@ -19,7 +21,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ssf/datasets/euroc.h"
+#include "ssf/frontends/epipolar_ransac.h"
+#include "ssf/frontends/grid_detector.h"
 #include "ssf/frontends/klt_tracker.h"
+#include "ssf/frontends/pyramidal_flow.h"
 
 namespace fs = std::filesystem;
 
@@ -92,7 +97,7 @@ ssf::KltOptions options256() {
   o.max_features = 150;
   o.cell_size_px = 16;
   o.min_distance_px = 6.0;
-  o.border_px = 4;
+  o.border_px = 6;  // above lk_window_px / 2
   o.lk_window_px = 11;
   o.lk_pyramid_levels = 2;
   return o;
@@ -148,6 +153,81 @@ void BM_KltMoving256x128(benchmark::State& state) {
   trackClip(state, clip, options256(), false);
 }
 
+// Two consecutive frames, their pyramids and 150 corners of the first, for the stage timings.
+struct StageInput {
+  cv::Mat frame0, frame1;
+  ssf::FlowPyramid pyramid0, pyramid1;
+  std::vector<cv::Point2f> corners;
+  ssf::FlowResult forward;
+  std::vector<Eigen::Vector2d> xn0, xn1;
+};
+
+const StageInput* stageInput(benchmark::State& state) {
+  static const StageInput input = [] {
+    StageInput in;
+    const Clip& clip = stillClip();
+    if (clip.frames.size() < 2) return in;
+    const ssf::KltOptions options = options752();
+    const ssf::CameraModel camera(clip.intrinsics);
+    in.frame0 = clip.frames[0];
+    in.frame1 = clip.frames[1];
+    in.pyramid0 = ssf::buildFlowPyramid(in.frame0, options);
+    in.pyramid1 = ssf::buildFlowPyramid(in.frame1, options);
+    in.corners = ssf::detectGridCorners(in.frame0, {}, options.max_features, options);
+    in.forward = ssf::trackPyramidalLk(in.pyramid0, in.pyramid1, in.corners, options);
+    for (std::size_t i = 0; i < in.corners.size(); ++i) {
+      in.xn0.push_back(camera.unproject({in.corners[i].x, in.corners[i].y}).head<2>());
+      in.xn1.push_back(camera.unproject({in.forward.points[i].x, in.forward.points[i].y}).head<2>());
+    }
+    return in;
+  }();
+  if (input.corners.empty()) {
+    state.SkipWithError(stillClip().error.empty() ? "no frames" : stillClip().error.c_str());
+    return nullptr;
+  }
+  return &input;
+}
+
+void BM_StagePyramid752(benchmark::State& state) {
+  const StageInput* in = stageInput(state);
+  if (in == nullptr) return;
+  for (auto _ : state) benchmark::DoNotOptimize(ssf::buildFlowPyramid(in->frame1, options752()).data());
+}
+void BM_StageForwardLk752(benchmark::State& state) {
+  const StageInput* in = stageInput(state);
+  if (in == nullptr) return;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ssf::trackPyramidalLk(in->pyramid0, in->pyramid1, in->corners, options752()).ok.data());
+  }
+}
+void BM_StageBackwardCheck752(benchmark::State& state) {
+  const StageInput* in = stageInput(state);
+  if (in == nullptr) return;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        ssf::forwardBackwardErrors(in->pyramid0, in->pyramid1, in->corners, in->forward.points, options752()).data());
+  }
+}
+void BM_StageRansac752(benchmark::State& state) {
+  const StageInput* in = stageInput(state);
+  if (in == nullptr) return;
+  ssf::EpipolarRansacOptions options;
+  options.focal_px = 458.0;
+  for (auto _ : state) benchmark::DoNotOptimize(ssf::epipolarInliers(in->xn0, in->xn1, options).data());
+}
+void BM_StageDetect752(benchmark::State& state) {
+  const StageInput* in = stageInput(state);
+  if (in == nullptr) return;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ssf::detectGridCorners(in->frame0, {}, 150, options752()).data());
+  }
+}
+
+BENCHMARK(BM_StagePyramid752)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StageForwardLk752)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StageBackwardCheck752)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StageRansac752)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StageDetect752)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KltStill752)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KltMoving752)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KltDetect752)->Unit(benchmark::kMillisecond);

@@ -3,9 +3,14 @@ add_executable(ssf
   ssf/main.cpp
   ssf/progress.cpp
   ssf/command_inspect.cpp
+  ssf/command_simulate.cpp
   ssf/command_degrade.cpp
   ssf/command_evaluate.cpp
 )
 target_link_libraries(ssf PRIVATE ssf::datasets CLI11::CLI11 nlohmann_json::nlohmann_json ssf_warnings)
 target_link_libraries(ssf PRIVATE ssf::evaluation ssf::report ssf::degradations)
+target_link_libraries(ssf PRIVATE ssf::simulator)
+# Where `ssf simulate` finds config/simulator/<profile>.yaml unless $SSF_CONFIG_DIR says otherwise.
+set_source_files_properties(ssf/command_simulate.cpp PROPERTIES
+  COMPILE_DEFINITIONS SSF_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 install(TARGETS ssf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <unordered_set>
 
 #include "ssf/estimator/imu_propagation.h"
@@ -121,7 +122,16 @@ MsckfFrameReport MsckfFilter::feedFrame(TimestampNs t_cam_ns, const FrameObserva
     report.diverged = true;
     return report;
   }
-  last_good_ = state_;
+  const MsckfDivergenceOptions& limits = options_.divergence;
+  const int gated = report.features_used + report.features_rejected_gate;
+  const bool suspect = gated >= limits.min_gated_features && report.features_rejected_gate > limits.max_rejected_share * gated;
+  suspect_frames_ = suspect ? suspect_frames_ + 1 : 0;
+  if (suspect_frames_ >= limits.max_suspect_frames) {
+    recover(t_cam_ns, t_imu_ns, "visual measurements inconsistent with the state for " + std::to_string(suspect_frames_) + " frames");
+    report.diverged = true;
+    return report;
+  }
+  if (!suspect) last_good_ = state_;
   return report;
 }
 
@@ -205,6 +215,7 @@ void MsckfFilter::recover(TimestampNs t_cam_ns, TimestampNs t_imu_ns, const std:
   tracks_.clear();
   trimImuBuffer();
   last_good_ = state_;
+  suspect_frames_ = 0;
 }
 
 }  // namespace ssf

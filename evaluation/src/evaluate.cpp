@@ -93,7 +93,8 @@ EvaluationResult evaluate(const Trajectory& ground_truth, const Trajectory& esti
                                  consecutivePairs(a.size()), frame_masks));
   // RPE over path-length deltas.
   for (const double delta : options.rpe.deltas_m) {
-    const IndexPairs pairs = pairsByPath(a.T_W_B_gt, delta, options.rpe.all_pairs, options.rpe.tolerance_m);
+    const std::vector<SE3>& path = options.rpe.pairs_from_reference ? a.T_W_B_gt : r.T_W_B_est_aligned;
+    const IndexPairs pairs = pairsByPath(path, delta, options.rpe.all_pairs, options.rpe.relative_tolerance * delta);
     r.metrics.push_back(pairMetric("rpe_" + formatDelta(delta) + "m",
                                    "relative pose error over " + formatDelta(delta) + " m of path", r, pairs,
                                    frame_masks));

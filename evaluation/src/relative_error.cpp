@@ -12,12 +12,12 @@ IndexPairs consecutivePairs(std::size_t pose_count) {
   return pairs;
 }
 
-IndexPairs pairsByPath(const std::vector<SE3>& ground_truth, double delta_m, bool all_pairs, double tolerance_m) {
+IndexPairs pairsByPath(const std::vector<SE3>& poses, double delta_m, bool all_pairs, double tolerance_m) {
   if (!(delta_m > 0.0)) throw std::invalid_argument("pairsByPath: delta must be > 0 m");
   IndexPairs pairs;
-  if (ground_truth.size() < 2) return pairs;
+  if (poses.size() < 2) return pairs;
   if (all_pairs) {
-    const std::vector<double> distances = travelledDistances(ground_truth);
+    const std::vector<double> distances = travelledDistances(poses);
     for (std::size_t i = 0; i + 1 < distances.size(); ++i) {
       std::size_t best = i + 1;
       double best_residual = std::numeric_limits<double>::infinity();
@@ -34,8 +34,8 @@ IndexPairs pairsByPath(const std::vector<SE3>& ground_truth, double delta_m, boo
   }
   std::vector<std::size_t> ids;
   double path = 0.0;
-  for (std::size_t i = 1; i < ground_truth.size(); ++i) {
-    path += (ground_truth[i].translation() - ground_truth[i - 1].translation()).norm();
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    path += (poses[i].translation() - poses[i - 1].translation()).norm();
     if (path >= delta_m) {
       ids.push_back(i);
       path = 0.0;

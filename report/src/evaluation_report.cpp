@@ -59,7 +59,7 @@ Table summaryTable(const std::vector<EvaluatedRun>& runs) {
   }
   t.note = "ATE after alignment (positions only, Umeyama / position+yaw). MAE = mean absolute per-frame relative "
            "pose error (the paper's metric). KITTI: devkit definition, n/a when the path is shorter than the "
-           "shortest segment length. RPE pairs by ground-truth path length (evo's definition).";
+           "shortest segment length. RPE pairs by path length as evo_rpe picks them (on the aligned estimate unless configured otherwise).";
   return t;
 }
 

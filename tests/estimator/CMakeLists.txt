@@ -41,3 +41,8 @@ ssf_add_gtest(NAME estimator_msckf_update_test
   SOURCES msckf_update_test.cpp
   LINK ssf::estimator
   LABELS estimator unit)
+
+ssf_add_gtest(NAME estimator_msckf_simulation_test
+  SOURCES msckf_simulation_test.cpp
+  LINK ssf::estimator
+  LABELS estimator integration)

@@ -125,3 +125,34 @@ TEST(Evaluate, Sim3RemovesAScaleDriftThatSe3Keeps) {
 
 }  // namespace
 }  // namespace ssf::evaluation
+
+namespace ssf::evaluation {
+namespace {
+
+TEST(Evaluate, RpePairsFollowTheEstimatesPathUnlessAskedForTheReference) {
+  // Ground truth 1 m steps; estimate steps 1.1, 1.0, 1.2, 0.9 m. evo_rpe --delta 1 picks
+  // indices where the accumulated path reaches 1 m: on the estimate 1, 2, 3 (the last
+  // 0.9 m step never reaches it) -> 2 pairs; on the reference 1, 2, 3, 4 -> 3 pairs.
+  Trajectory gt;
+  Trajectory est;
+  const double xs[] = {0.0, 1.1, 2.1, 3.3, 4.2};
+  for (int k = 0; k < 5; ++k) {
+    const TimestampNs t = k * kFramePeriod;
+    gt.push_back({t, SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(k, 0, 0))});
+    est.push_back({t, SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(xs[k], 0, 0))});
+  }
+  EvaluationOptions options;
+  options.alignment = AlignmentMethod::kNone;
+  options.rpe.deltas_m = {1.0};
+  const EvaluationResult by_estimate = evaluate(gt, est, options);
+  ASSERT_EQ(by_estimate.find("rpe_1m")->translation.size(), 2u);
+  EXPECT_NEAR(by_estimate.find("rpe_1m")->translation[0], 0.0, 1e-12);  // (1, 2): 1.0 vs 1.0
+  EXPECT_NEAR(by_estimate.find("rpe_1m")->translation[1], 0.2, 1e-12);  // (2, 3): 1.2 vs 1.0
+  options.rpe.pairs_from_reference = true;
+  const EvaluationResult by_reference = evaluate(gt, est, options);
+  ASSERT_EQ(by_reference.find("rpe_1m")->translation.size(), 3u);
+  EXPECT_NEAR(by_reference.find("rpe_1m")->translation[2], 0.1, 1e-12);  // (3, 4): 0.9 vs 1.0
+}
+
+}  // namespace
+}  // namespace ssf::evaluation

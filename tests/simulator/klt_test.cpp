@@ -59,9 +59,9 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_tuple(MotionProfile::kHandheld, 256, 128),
                       std::make_tuple(MotionProfile::kCar, 752, 480), std::make_tuple(MotionProfile::kMav, 752, 480),
                       std::make_tuple(MotionProfile::kHandheld, 752, 480)),
-    [](const auto& info) {
-      return toString(std::get<0>(info.param)) + "_" + std::to_string(std::get<1>(info.param)) + "x" +
-             std::to_string(std::get<2>(info.param));
+    [](const auto& param_info) {
+      return toString(std::get<0>(param_info.param)) + "_" + std::to_string(std::get<1>(param_info.param)) + "x" +
+             std::to_string(std::get<2>(param_info.param));
     });
 
 }  // namespace

@@ -195,8 +195,10 @@ Command registerEvaluate(CLI::App& app) {
   sub->add_option("--rpe-delta", e.rpe.deltas_m, "RPE path-length deltas [m]")
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_flag("--rpe-all-pairs", e.rpe.all_pairs, "RPE: a pair from every pose (evo --all_pairs)");
-  sub->add_option("--rpe-tolerance", e.rpe.tolerance_m, "RPE all-pairs tolerance [m]")
+  sub->add_option("--rpe-tolerance", e.rpe.relative_tolerance, "RPE all-pairs tolerance, relative to the delta")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_flag("--rpe-pairs-from-reference", e.rpe.pairs_from_reference,
+                "RPE: pick pairs on the ground truth's path (evo --pairs_from_reference; default: the estimate's)");
   sub->add_option("--label-tolerance", e.label_tolerance_s, "Label-to-pose time tolerance [s]")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   return {sub, [options] { return run(*options); }};

@@ -14,6 +14,7 @@ struct Command {
 };
 
 Command registerInspect(CLI::App& app);
+Command registerSimulate(CLI::App& app);
 Command registerDegrade(CLI::App& app);
 Command registerEvaluate(CLI::App& app);
 

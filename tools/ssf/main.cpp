@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<ssf::cli::Command> commands = {
       ssf::cli::registerInspect(app),
+      ssf::cli::registerSimulate(app),
       ssf::cli::registerDegrade(app),
       ssf::cli::registerEvaluate(app),
 

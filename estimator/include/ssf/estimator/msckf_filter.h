@@ -13,8 +13,10 @@
 //     is over-full, with tracks seen by the oldest clone; then marginalize it.
 // Features used in an update are removed, so no measurement is used twice.
 //
-// Divergence (checked after propagation and after the update) is recorded as a
-// FailureEvent and followed by re-initialization from the last healthy state:
+// Divergence (checked after propagation and after the update, and declared when the
+// gate rejects most features for several frames in a row) is recorded as a
+// FailureEvent and followed by re-initialization from the last healthy state (a
+// suspect frame, whose gate rejected most features, does not count as healthy):
 // its pose extrapolated at constant velocity to the current time, biases kept, the
 // window and tracks cleared and the covariance reset to the initial one times
 // divergence.reinit_covariance_inflation.
@@ -80,6 +82,7 @@ class MsckfFilter {
   ChiSquareGate gate_;
   std::vector<FailureEvent> failures_;
   std::size_t dropped_imu_samples_ = 0;
+  int suspect_frames_ = 0;                              ///< consecutive frames whose gate rejected most features
 };
 
 }  // namespace ssf

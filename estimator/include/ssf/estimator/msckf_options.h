@@ -29,6 +29,9 @@ struct MsckfDivergenceOptions {
   double max_speed_mps = 100.0;            ///< largest plausible speed [m/s]
   double max_accel_bias_mps2 = 2.0;        ///< largest plausible accelerometer bias [m/s^2]
   double max_gyro_bias_radps = 0.5;        ///< largest plausible gyroscope bias [rad/s]
+  double max_rejected_share = 0.5;         ///< a frame whose gate rejects more than this share of features is suspect [-]
+  int min_gated_features = 10;             ///< ... when at least this many features were gated [-]
+  int max_suspect_frames = 3;              ///< consecutive suspect frames declared a divergence [-]
   double reinit_covariance_inflation = 10.0;  ///< initial variances are multiplied by this at re-initialization [-]
 };
 

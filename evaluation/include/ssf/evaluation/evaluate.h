@@ -18,10 +18,14 @@
 
 namespace ssf::evaluation {
 
+/// evo_rpe's choices (evo/core/metrics.py RPE, id_pairs_from_delta): pairs are picked on
+/// the (aligned) estimate's path unless `pairs_from_reference`, and all-pairs mode
+/// accepts a path length within relative_tolerance * delta of delta.
 struct RpeOptions {
   std::vector<double> deltas_m = {1.0, 10.0};  ///< [m] path-length deltas between pair poses
-  bool all_pairs = false;    ///< evo --all_pairs: a pair from every pose (needs tolerance_m > 0)
-  double tolerance_m = 0.1;  ///< [m] all-pairs mode: accepted |path length - delta|
+  bool all_pairs = false;              ///< evo --all_pairs: a pair from every pose
+  double relative_tolerance = 0.1;     ///< [-] evo --delta_tol: all-pairs acceptance, relative to delta
+  bool pairs_from_reference = false;   ///< evo --pairs_from_reference: pick pairs on the ground truth's path
 };
 
 struct EvaluationOptions {

@@ -8,7 +8,8 @@
 //  - consecutivePairs: (k-1, k) for every k — the paper's per-frame relative pose error
 //    (Chen et al. 2019 report its mean absolute value, MAE; it equals
 //    `evo_rpe --delta 1 --delta_unit f` whose "mean" and "rmse" we print).
-//  - pairsByPath: evo's filter_pairs_by_path on the ground truth (evo/core/filters.py):
+//  - pairsByPath: evo's filter_pairs_by_path (evo/core/filters.py) on the given poses
+//    (evo_rpe passes the aligned estimate, or the reference with --pairs_from_reference):
 //      consecutive mode: walk the poses accumulating path length from pose 0; each time
 //      it reaches >= delta the pose index is recorded and the length reset; pairs join
 //      successive recorded indices. (evo records no index at pose 0, so the stretch
@@ -27,7 +28,7 @@ namespace ssf::evaluation {
 using IndexPairs = std::vector<std::pair<std::size_t, std::size_t>>;
 
 IndexPairs consecutivePairs(std::size_t pose_count);
-IndexPairs pairsByPath(const std::vector<SE3>& ground_truth, double delta_m, bool all_pairs, double tolerance_m);
+IndexPairs pairsByPath(const std::vector<SE3>& poses, double delta_m, bool all_pairs, double tolerance_m);
 
 /// One entry per pair.
 PoseErrorSeries relativeErrors(const std::vector<SE3>& ground_truth, const std::vector<SE3>& estimate,
