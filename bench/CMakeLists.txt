@@ -18,3 +18,9 @@ target_link_libraries(ssf_degradations_bench PRIVATE ssf::degradations benchmark
 # Simulator rendering: frames per second at 256x128 and 752x480 per profile, one thread.
 add_executable(ssf_render_bench render_bench.cpp)
 target_link_libraries(ssf_render_bench PRIVATE ssf::simulator benchmark::benchmark ssf_warnings)
+
+# MSCKF ms per frame on the feature-level simulation (150 features), one thread;
+# --monte-carlo=20 prints the NEES consistency figures.
+add_executable(ssf_msckf_bench msckf_bench.cpp)
+target_include_directories(ssf_msckf_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/estimator)
+target_link_libraries(ssf_msckf_bench PRIVATE ssf::estimator benchmark::benchmark ssf_warnings)

@@ -29,8 +29,9 @@ ssf_add_fuzzer(trajectory)
 ssf_add_fuzzer(kitti_oxts)
 ssf_add_fuzzer(kitti_timestamps)
 ssf_add_fuzzer(kitti_calibration)
+ssf_add_fuzzer(kitti_raw)
 ssf_add_fuzzer(euroc)
 ssf_add_fuzzer(sensor_yaml)
 
 add_custom_target(ssf_fuzzers DEPENDS fuzz_csv_reader fuzz_trajectory fuzz_kitti_oxts fuzz_kitti_timestamps
-                                      fuzz_kitti_calibration fuzz_euroc fuzz_sensor_yaml)
+                                      fuzz_kitti_calibration fuzz_kitti_raw fuzz_euroc fuzz_sensor_yaml)

@@ -16,6 +16,7 @@ MsckfFilter::MsckfFilter(MsckfOptions options) : options_(std::move(options)), g
 void MsckfFilter::initialize(const ImuState& state) {
   state_ = MsckfState(state, options_);
   initialized_ = true;
+  imu_first_estimate_ = state_.imu;
   last_good_ = state_;
   tracks_.clear();
   trimImuBuffer();
@@ -62,6 +63,8 @@ bool MsckfFilter::propagateTo(TimestampNs t_imu_ns, Eigen::Vector3d* omega_B) {
     last_used = next;
   }
   state_.imu.t_ns = t_imu_ns;
+  if (options_.first_estimate_jacobians && t_imu_ns > t0) applyFirstEstimateTransition(imu_first_estimate_, state_.imu, &Phi);
+  imu_first_estimate_ = state_.imu;
   state_.propagateCovariance(Phi, Q);
   if (omega_B) *omega_B = last_used.gyro - state_.imu.gyro_bias;
   trimImuBuffer();
@@ -209,11 +212,16 @@ void MsckfFilter::recover(TimestampNs t_cam_ns, TimestampNs t_imu_ns, const std:
   const double dt = nsToSeconds(t_imu_ns - restart.t_ns);
   if (dt > 0.0) restart.p_W_B += restart.v_W * dt;  // constant-velocity bridge over the bad interval
   restart.t_ns = t_imu_ns;
-  state_ = MsckfState(restart, options_, options_.divergence.reinit_covariance_inflation);
+  const double inflation = options_.divergence.reinit_covariance_inflation;
+  state_ = MsckfState(restart, options_, inflation);
+  // Keep what was known (e.g. the grown position and yaw uncertainty), inflated.
+  const int n = state_.firstCloneIndex();
+  if (good.P.rows() >= n && good.P.topLeftCorner(n, n).allFinite()) state_.P += inflation * good.P.topLeftCorner(n, n);
   state_.T_B_C = good.T_B_C;
   state_.td_s = good.td_s;
   tracks_.clear();
   trimImuBuffer();
+  imu_first_estimate_ = state_.imu;
   last_good_ = state_;
   suspect_frames_ = 0;
 }

@@ -4,6 +4,15 @@
 
 namespace ssf {
 
+void applyFirstEstimateTransition(const ImuState& x0, const ImuState& x1, ImuTransition* Phi) {
+  using I = ImuErrorIndex;
+  const double T = nsToSeconds(x1.t_ns - x0.t_ns);
+  const Eigen::Matrix3d R0 = x0.q_W_B.toRotationMatrix();
+  Phi->block<3, 3>(I::kTheta, I::kTheta) = x1.q_W_B.toRotationMatrix().transpose() * R0;
+  Phi->block<3, 3>(I::kPosition, I::kTheta) = -so3::hat(x1.p_W_B - x0.p_W_B - x0.v_W * T - 0.5 * kGravityW * T * T) * R0;
+  Phi->block<3, 3>(I::kVelocity, I::kTheta) = -so3::hat(x1.v_W - x0.v_W - kGravityW * T) * R0;
+}
+
 MsckfState::MsckfState(const ImuState& imu_state, const MsckfOptions& options, double variance_scale)
     : imu(imu_state),
       T_B_C(options.T_B_C),

@@ -35,6 +35,17 @@ double bandWeight(double period, double footprint) { return clamp01(period / foo
 /// over one footprint.
 double edgeCoverage(double d, double footprint) { return clamp01(d / footprint + 0.5); }
 
+/// Blend of a cell shade and its thin border lines (mortar, grout): lines thinner than a
+/// pixel fade to their area share instead of vanishing, and the cell shades fade to their
+/// mean only when the cells themselves get smaller than a pixel.
+double cellsWithLines(double cell_value, double line_value, double inside, double line_width, double line_share,
+                      double cell_size, double mean, double fw) {
+  const double w = bandWeight(2.0 * line_width, fw);
+  const double line_cover = w * (1.0 - edgeCoverage(inside, fw)) + (1.0 - w) * line_share;
+  const double value = cell_value + (line_value - cell_value) * line_cover;
+  return mean + (value - mean) * bandWeight(cell_size, fw);
+}
+
 double bricks(const Material& m, double u, double v, double fw) {
   const double w = m.scale;
   const double h = 0.4 * m.scale;
@@ -46,10 +57,8 @@ double bricks(const Material& m, double u, double v, double fw) {
   const double y = v - row * h;
   const double inside = std::min(std::min(x, w - x), std::min(y, h - y)) - 0.5 * mortar;
   const double shade = hashToUnit(m.seed, static_cast<std::int64_t>(col), static_cast<std::int64_t>(row));
-  const double brick = 0.1 + 0.6 * shade;
-  const double value = 0.9 + (brick - 0.9) * edgeCoverage(inside, fw);
-  const double mean = 0.9 * 0.15 + 0.4 * 0.85;  // mortar share ~ 15 %
-  return mean + (value - mean) * bandWeight(mortar * 2.0, fw);
+  const double share = mortar / h + mortar / w;
+  return cellsWithLines(0.1 + 0.6 * shade, 0.9, inside, mortar, share, h, 0.4 + 0.5 * share, fw);
 }
 
 double tiles(const Material& m, double u, double v, double fw) {
@@ -61,9 +70,7 @@ double tiles(const Material& m, double u, double v, double fw) {
   const double y = v - cv * s;
   const double inside = std::min(std::min(x, s - x), std::min(y, s - y)) - 0.5 * grout;
   const double shade = hashToUnit(m.seed, static_cast<std::int64_t>(cu), static_cast<std::int64_t>(cv));
-  const double tile = 0.3 + 0.7 * shade;
-  const double value = 0.05 + (tile - 0.05) * edgeCoverage(inside, fw);
-  return 0.6 + (value - 0.6) * bandWeight(grout * 3.0, fw);
+  return cellsWithLines(0.3 + 0.7 * shade, 0.05, inside, grout, 2.0 * grout / s, s, 0.62, fw);
 }
 
 double blobs(const Material& m, double u, double v, double fw) {
@@ -97,9 +104,13 @@ double windows(const Material& m, double u, double v, double fw) {
   const double x = u - cu * w;
   const double y = v - cv * h;
   const double wall = 0.45 + 0.5 * (fractalNoise(m.seed + 7, u, v, 2.0, 3, fw) - 0.5);
-  // The window rectangle [0.2w, 0.8w] x [0.3h, 0.85h]; a frame 0.08 m wide around it.
-  const double inside_outer =
-      std::min(std::min(x - 0.2 * w, 0.8 * w - x), std::min(y - 0.3 * h, 0.85 * h - y));
+  // The window rectangle, jittered per cell so the facade does not repeat exactly (a
+  // repeating grid makes optical flow ambiguous); a frame 0.08 m wide around it.
+  const double x0 = (0.12 + 0.15 * hashToUnit(m.seed + 11, i, j)) * w;
+  const double x1 = (0.73 + 0.15 * hashToUnit(m.seed + 12, i, j)) * w;
+  const double y0 = (0.22 + 0.15 * hashToUnit(m.seed + 13, i, j)) * h;
+  const double y1 = (0.75 + 0.15 * hashToUnit(m.seed + 14, i, j)) * h;
+  const double inside_outer = std::min(std::min(x - x0, x1 - x), std::min(y - y0, y1 - y));
   const double inside_glass = inside_outer - 0.08;
   const double lit = hashToUnit(m.seed, i, j);
   const double glass = lit > 0.85 ? 0.75 + 0.2 * lit : 0.05 + 0.25 * lit;

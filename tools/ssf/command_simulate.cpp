@@ -54,7 +54,8 @@ void parseResolution(const std::string& text, int* width, int* height) {
 int runSimulate(const SimulateOptions& o) {
   const auto profile = simulator::motionProfileFromString(o.profile);
   if (!profile) throw InputError("command line", 0, "--profile", "must be car, mav or handheld");
-  const std::filesystem::path config_path = o.config.empty() ? defaultConfigPath(o.profile) : o.config;
+  const std::filesystem::path config_path =
+      o.config.empty() ? defaultConfigPath(o.profile) : std::filesystem::path(o.config);
   simulator::SimulationConfig config = std::filesystem::exists(config_path) || !o.config.empty()
                                            ? simulator::loadSimulationConfig(config_path)
                                            : simulator::defaultSimulationConfig(*profile);

@@ -18,8 +18,8 @@
 // FailureEvent and followed by re-initialization from the last healthy state (a
 // suspect frame, whose gate rejected most features, does not count as healthy):
 // its pose extrapolated at constant velocity to the current time, biases kept, the
-// window and tracks cleared and the covariance reset to the initial one times
-// divergence.reinit_covariance_inflation.
+// window and tracks cleared, and the covariance set to (initial covariance + the
+// healthy state's IMU/calibration covariance) times divergence.reinit_covariance_inflation.
 //
 // Not thread-safe.
 #include <cstddef>
@@ -76,6 +76,7 @@ class MsckfFilter {
   MsckfOptions options_;
   MsckfState state_;
   bool initialized_ = false;
+  ImuState imu_first_estimate_;                         ///< IMU state after propagation, before the update (FEJ)
   std::optional<MsckfState> last_good_;                 ///< after the last healthy frame
   std::deque<ImuSample> imu_;                           ///< samples from just before the state time on
   std::unordered_map<std::uint64_t, FeatureTrack> tracks_;

@@ -50,7 +50,7 @@ struct MsckfOptions {
   double chi2_multiplier = 1.0;        ///< scales the gate threshold (OpenVINS's chi2_multipler) [-]
   TriangulationOptions triangulation;  ///< multi-view triangulation limits
 
-  bool first_estimate_jacobians = true;  ///< FEJ: measurement Jacobians at each clone's first estimate
+  bool first_estimate_jacobians = true;  ///< FEJ: measurement Jacobians at each clone's first estimate, IMU transition at the interval start's
   bool estimate_extrinsic = false;       ///< online camera-IMU extrinsic calibration (6 states)
   bool estimate_time_offset = false;     ///< online camera-IMU time-offset calibration (1 state)
 

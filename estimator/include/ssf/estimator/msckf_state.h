@@ -31,6 +31,16 @@ struct PoseClone {
   Eigen::Vector3d p_W_B_fej = Eigen::Vector3d::Zero();            ///< first estimate (FEJ) [m]
 };
 
+/// First-estimate version of the IMU transition over one interval [t0, t1] (OpenVINS's
+/// FEJ idea in this project's right-error form). The attitude columns of the exact
+/// transition are closed-form in the states at both ends:
+///   Phi_thth = R1^T R0,  Phi_pth = -[p1 - p0 - v0 T - g T^2/2]x R0,  Phi_vth = -[v1 - v0 - g T]x R0,
+/// evaluated with the start's first estimate (x0 = the propagated state before the
+/// update at t0) and the end's current estimate, so the unobservable yaw/position
+/// directions propagate exactly as the measurement Jacobians see them. The other
+/// columns of `Phi` are kept.
+void applyFirstEstimateTransition(const ImuState& start_first_estimate, const ImuState& end, ImuTransition* Phi);
+
 class MsckfState {
  public:
   static constexpr int kCloneDim = 6;
