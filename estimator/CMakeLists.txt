@@ -17,5 +17,6 @@ ssf_add_library(NAME estimator
     src/msckf_update.cpp
     src/msckf_health.cpp
     src/msckf_filter.cpp
+    src/msckf_estimator.cpp
 
   LINK_PUBLIC Eigen3::Eigen)

@@ -12,7 +12,10 @@ ssf_add_library(NAME evaluation
     src/evaluate.cpp
     src/evaluation_json.cpp
   LINK_PUBLIC ssf::datasets nlohmann_json::nlohmann_json)
-# The label structs (degradations/labels.h) are used from the header alone, so this
-# library builds whether or not ssf::degradations is there yet.
-target_include_directories(ssf_evaluation PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/degradations/include>)
+# The label structs (ssf/degradations/labels.h) are all the split needs; link the
+# library when it is part of the build, else use its header alone.
+if(TARGET ssf::degradations)
+  target_link_libraries(ssf_evaluation PUBLIC ssf::degradations)
+else()
+  target_include_directories(ssf_evaluation PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/degradations/include>)
+endif()

@@ -120,22 +120,16 @@ Sequence readKittiRaw(const fs::path& drive_dir, const KittiRawOptions& options,
   sequence.root = drive.string();
 
   const std::vector<SE3> T_first_B = oxtsToPoses(oxts.packets);
-  // W: the first pose (devkit) or the level frame at the first position, x along the first heading.
+  // W: the first pose (devkit) or the level frame at the first position, x along the
+  // first heading: R_level_first = Rz(yaw0)^T R_ENU_first = Ry(pitch0) Rx(roll0).
+  const OxtsPacket& first = oxts.packets.front();
+  const Eigen::Matrix3d R_first_ENU = oxtsRotation(first).transpose();
   SE3 T_W_first;
   if (options.gravity_aligned_world) {
-    const OxtsPacket& first = oxts.packets.front();
     const Eigen::Matrix3d R_level_first =
-        (Eigen::AngleAxisd(first.pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(first.roll, Eigen::Vector3d::UnitX()))
-            .toRotationMatrix();
+        Eigen::AngleAxisd(first.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() * R_first_ENU.transpose();
     T_W_first = SE3(R_level_first, Eigen::Vector3d::Zero());
   }
-  const Eigen::Matrix3d R_first_ENU = [&]() -> Eigen::Matrix3d {
-    const OxtsPacket& first = oxts.packets.front();
-    return (Eigen::AngleAxisd(first.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(first.pitch, Eigen::Vector3d::UnitY()) *
-            Eigen::AngleAxisd(first.roll, Eigen::Vector3d::UnitX()))
-        .toRotationMatrix()
-        .transpose();
-  }();
   sequence.imu.reserve(oxts.packets.size());
   sequence.ground_truth.reserve(oxts.packets.size());
   for (std::size_t i = 0; i < oxts.packets.size(); ++i) {

@@ -23,13 +23,6 @@ Eigen::Vector2d mercator(double lat_deg, double lon_deg, double scale) {
   return {x, y};
 }
 
-// R_ENU_B of a packet: heading about z, then pitch about y, then roll about x.
-Eigen::Matrix3d packetRotation(const OxtsPacket& p) {
-  return (Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p.pitch, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(p.roll, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
 bool isLeapYear(std::int64_t y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
 
 // Days from 1970-01-01 to the given date (proleptic Gregorian, year >= 1).
@@ -57,6 +50,12 @@ std::int64_t fixedDigits(std::string_view text, std::size_t pos, std::size_t cou
 }
 
 }  // namespace
+
+Eigen::Matrix3d oxtsRotation(const OxtsPacket& p) {
+  return (Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p.pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(p.roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
 
 OxtsPacket readOxtsPacket(const std::filesystem::path& path) {
   static const std::vector<std::string_view> kNames = {
@@ -103,7 +102,7 @@ std::vector<SE3> oxtsToPoses(const std::vector<OxtsPacket>& packets) {
   poses.reserve(packets.size());
   for (std::size_t i = 0; i < packets.size(); ++i) {
     const Eigen::Vector2d xy = mercator(packets[i].lat, packets[i].lon, scale);
-    const SE3 T_ENU_B(packetRotation(packets[i]), Eigen::Vector3d(xy.x(), xy.y(), packets[i].alt));
+    const SE3 T_ENU_B(oxtsRotation(packets[i]), Eigen::Vector3d(xy.x(), xy.y(), packets[i].alt));
     if (i == 0) T_first_inverse = T_ENU_B.inverse();
     poses.push_back(T_first_inverse * T_ENU_B);
   }

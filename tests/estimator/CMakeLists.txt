@@ -37,6 +37,11 @@ ssf_add_gtest(NAME estimator_triangulation_test
   LINK ssf::estimator
   LABELS estimator unit)
 
+ssf_add_gtest(NAME estimator_msckf_state_test
+  SOURCES msckf_state_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)
+
 ssf_add_gtest(NAME estimator_msckf_update_test
   SOURCES msckf_update_test.cpp
   LINK ssf::estimator

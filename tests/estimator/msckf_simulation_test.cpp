@@ -8,6 +8,8 @@
 
 #include "msckf_sim_run.h"
 #include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/estimator/msckf_estimator.h"
+#include "ssf/estimator/runner.h"
 
 namespace ssf {
 namespace {
@@ -165,6 +167,49 @@ TEST(MsckfSimulation, EstimatesExtrinsicOnline) {
   const SE3& estimate = result.final_state.T_B_C;
   EXPECT_LT(so3::angle(truth.rotation().conjugate() * estimate.rotation()), 0.003);   // from 0.0164 rad
   EXPECT_LT((truth.translation() - estimate.translation()).norm(), 0.015);           // from 0.037 m
+}
+
+// The Estimator wrapper driven by the runner, the front end being a function that
+// returns the simulated tracks of the frame; a 12 ms time offset (more than two IMU
+// periods) is estimated, so frames wait for the IMU to reach t_cam + td.
+TEST(MsckfEstimator, RunsThroughTheRunnerWithFrontendFunction) {
+  FeatureSimOptions sim_options = shortRun(13, 15.0);
+  sim_options.time_offset_s = 0.012;
+  sim_options.missing_frames = {40, 41, 120};
+  const FeatureSimulation sim(sim_options);
+  MsckfEstimatorOptions options;
+  options.filter = test::simulationFilterOptions(sim);
+  options.filter.estimate_time_offset = true;
+  options.filter.time_offset_s = 0.010;
+  options.filter.initial_std.time_offset_s = 0.005;
+  MsckfEstimator estimator(options, [&](const FrameInput& frame) { return sim.frames()[frame.index].observations; });
+  RunnerInput input;
+  input.imu = sim.imu();
+  for (std::size_t i = 0; i < sim.frames().size(); ++i) input.frames.push_back({sim.frames()[i].t_ns, i, !sim.frames()[i].missing});
+  static const std::uint8_t pixel = 0;
+  input.load_image = [](const FrameSlot&) {
+    Image image;
+    image.width = image.height = 1;
+    image.stride = 1;
+    image.data = &pixel;
+    return image;
+  };
+  input.ground_truth_state = [&](TimestampNs t) { return std::optional<ImuState>(sim.trueState(t)); };
+  RunnerOptions runner_options;
+  runner_options.initialize_from_ground_truth = true;
+  const RunResult result = runEstimator(estimator, input, runner_options);
+  EXPECT_EQ(estimator.name(), "msckf");
+  EXPECT_TRUE(result.diagnostics.initialized_from_ground_truth);
+  EXPECT_EQ(result.diagnostics.frames_missing, 3u);
+  EXPECT_TRUE(result.diagnostics.failures.empty());
+  // Every frame but possibly the last (its IMU time lies past the recorded IMU) has a pose.
+  EXPECT_GE(result.trajectory.size(), sim.frames().size() - 1);
+  EXPECT_GT(result.diagnostics.counters.at("mean_features_used"), 5.0);
+  EXPECT_GT(result.diagnostics.timings_ms.at("filter"), 0.0);
+  const StampedPose& last = result.trajectory.back();
+  const ImuState truth = sim.trueState(last.t_ns + secondsToNs(0.012));
+  EXPECT_LT((truth.p_W_B - last.T_W_B.translation()).norm(), 0.01 * FeatureSimulation::distance(0.0, 15.0));
+  EXPECT_NEAR(estimator.filter().state().td_s, 0.012, 0.001);
 }
 
 }  // namespace

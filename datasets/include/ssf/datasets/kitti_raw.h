@@ -84,6 +84,10 @@ struct OxtsPacket {
 /// Reads an oxts/data/*.txt file: exactly one line of 30 fields.
 OxtsPacket readOxtsPacket(const std::filesystem::path& path);
 
+/// R_ENU_B of a packet: Rz(yaw) Ry(pitch) Rx(roll) (OXTS RT3000 manual, as the devkit);
+/// E east, N north, U up, B the body frame (x forward, y left, z up).
+Eigen::Matrix3d oxtsRotation(const OxtsPacket& packet);
+
 /// The devkit's convertOxtsToPose: Mercator projection with the scale of the first
 /// latitude, R = Rz(yaw) Ry(pitch) Rx(roll), every pose relative to the first
 /// (pose i = T_0^-1 T_i, the first is the identity). Empty input gives empty output.

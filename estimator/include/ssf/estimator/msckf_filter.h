@@ -66,6 +66,10 @@ class MsckfFilter {
   const std::vector<FailureEvent>& failures() const { return failures_; }
   std::size_t droppedImuSamples() const { return dropped_imu_samples_; }
   std::size_t activeTracks() const { return tracks_.size(); }
+  /// True when the buffered IMU reaches the frame's IMU time t_cam + td (the frame can be processed).
+  bool imuCovers(TimestampNs t_cam_ns) const {
+    return !imu_.empty() && imu_.back().t_ns >= t_cam_ns + secondsToNs(state_.td_s);
+  }
 
  private:
   bool propagateTo(TimestampNs t_imu_ns, Eigen::Vector3d* omega_B);
