@@ -12,6 +12,7 @@ PACKAGES=(
   libopenblas0-openmp libopenblas-openmp-dev libtcmalloc-minimal4
   gnuplot-nox
   clang libclang-rt-14-dev
+  python3
 )
 
 missing=()

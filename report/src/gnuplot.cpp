@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -115,7 +116,9 @@ GnuplotRenderer::GnuplotRenderer(GnuplotOptions options) : options_(std::move(op
     reason_ = "gnuplot not found ('" + options_.executable + "' in PATH); install gnuplot-nox to get plots";
     return;
   }
-  const fs::path probe_dir = fs::temp_directory_path() / ("ssf_gnuplot_probe_" + std::to_string(::getpid()));
+  static std::atomic<unsigned> probe_counter{0};
+  const fs::path probe_dir = fs::temp_directory_path() / ("ssf_gnuplot_probe_" + std::to_string(::getpid()) + "_" +
+                                                          std::to_string(probe_counter++));
   fs::create_directories(probe_dir);
   for (const std::string terminal : {"pngcairo", "png"}) {
     writeText(probe_dir / "probe.gp", "set terminal " + terminal + "\n");

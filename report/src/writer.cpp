@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <fstream>
 #include <map>
 #include <ostream>
@@ -85,7 +86,10 @@ WrittenReport writeReport(const Document& document, const fs::path& folder, cons
   std::map<std::string, std::string> png_bytes;  // figure id -> PNG
   std::map<std::string, std::string> figure_problem;
   const GnuplotRenderer renderer(options.gnuplot);
-  const fs::path work = fs::temp_directory_path() / ("ssf_report_" + std::to_string(::getpid()));
+  // Unique per call, so concurrent reports (threads or processes) never share scratch files.
+  static std::atomic<unsigned> call_counter{0};
+  const fs::path work = fs::temp_directory_path() /
+                        ("ssf_report_" + std::to_string(::getpid()) + "_" + std::to_string(call_counter++));
   for (const auto& section : document.sections) {
     for (const auto& figure : section.figures) {
       checkId(figure.id, "figure");
