@@ -1,7 +1,9 @@
 // MSCKF filter cost per frame on the feature-level simulation (tests/estimator/
 // feature_simulation.h): 150 features per frame, 20 Hz camera, 200 Hz IMU, one thread.
 // Each iteration runs the filter over a whole 20 s sequence; the counters give
-// frames per second and milliseconds per frame (propagation + cloning + update).
+// frames per second and milliseconds per frame (propagation + cloning + update), both
+// from CPU time. Google Benchmark prints ms_per_frame with an "s" suffix (it is an
+// inverted rate of kiloframes): read "1.28s" as 1.28 ms per frame.
 //
 //   ssf_msckf_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //   ssf_msckf_bench --monte-carlo=20      # NEES / drift figures over 20 runs, then exit

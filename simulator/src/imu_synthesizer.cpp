@@ -9,6 +9,7 @@ namespace ssf::simulator {
 namespace {
 
 Eigen::Vector3d normal3(Random& rng, double std) {
+  if (std == 0.0) return Eigen::Vector3d::Zero();  // no draws, and no "-0" in the files
   const double x = rng.normal();
   const double y = rng.normal();
   const double z = rng.normal();
