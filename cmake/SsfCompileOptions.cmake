@@ -2,7 +2,8 @@
 # (never through global CMAKE_CXX_FLAGS).
 add_library(ssf_warnings INTERFACE)
 target_compile_options(ssf_warnings INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor>)
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wnon-virtual-dtor>
+  $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
 
 if(SSF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

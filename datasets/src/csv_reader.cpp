@@ -81,7 +81,10 @@ double CsvReader::number(std::size_t i, std::string_view name) const {
   const std::string_view s = text(i);
   // from_chars: locale-independent, no copy, and exact (round-to-nearest) like strtod.
   std::string_view digits = s;
-  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+  if (!digits.empty() && digits.front() == '+') {
+    digits.remove_prefix(1);
+    if (!digits.empty() && digits.front() == '-') fail(name, "'" + std::string(s) + "' is not a number");
+  }
   double value = 0.0;
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
   if (digits.empty() || end != digits.data() + digits.size() || ec == std::errc::invalid_argument) {

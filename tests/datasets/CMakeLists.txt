@@ -21,3 +21,8 @@ ssf_add_gtest(NAME datasets_real_data_euroc_test
   SOURCES real_data_euroc_test.cpp
   LINK ssf::datasets opencv_core
   LABELS datasets real_data)
+
+ssf_add_gtest(NAME datasets_csv_reader_test
+  SOURCES csv_reader_test.cpp
+  LINK ssf::datasets
+  LABELS datasets unit)
