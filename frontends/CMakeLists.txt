@@ -11,5 +11,6 @@ ssf_add_library(NAME frontends
     src/tracker_factory.cpp
     src/tracker_config_yaml.cpp
     src/track_drawing.cpp
+    src/klt_observation_source.cpp
   LINK_PUBLIC ssf::estimator opencv_core opencv_imgproc
   LINK_PRIVATE opencv_video opencv_calib3d opencv_features2d yaml-cpp)

@@ -17,5 +17,6 @@ Command registerInspect(CLI::App& app);
 Command registerSimulate(CLI::App& app);
 Command registerDegrade(CLI::App& app);
 Command registerEvaluate(CLI::App& app);
+Command registerRun(CLI::App& app);
 
 }  // namespace ssf::cli

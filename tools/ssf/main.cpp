@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
       ssf::cli::registerSimulate(app),
       ssf::cli::registerDegrade(app),
       ssf::cli::registerEvaluate(app),
+      ssf::cli::registerRun(app),
 
   };
 
