@@ -162,7 +162,11 @@ CameraStream readCamera(const fs::path& folder, const std::string& name) {
     if (filename.empty()) csv.fail("filename", "empty file name");
     if (fs::path(filename).is_absolute()) csv.fail("filename", "'" + filename + "' must be relative to data/");
     const fs::path image = data_folder / filename;
-    const bool exists = filename.find('/') == std::string::npos ? present.count(filename) > 0 : fs::is_regular_file(image);
+    // error_code overload: an over-long or otherwise unstat-able name is "absent",
+    // reported as bad input, not a filesystem exception.
+    std::error_code status_error;
+    const bool exists = filename.find('/') == std::string::npos ? present.count(filename) > 0
+                                                                : fs::is_regular_file(image, status_error);
     if (!exists) csv.fail("filename", "image listed but absent: " + image.string());
     frame.image_path = image.string();
   }

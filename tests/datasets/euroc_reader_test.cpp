@@ -239,6 +239,14 @@ TEST(EurocReader, RejectsAbsoluteImagePath) {
   expectError(fixture, fixture.cameraCsv(), 3, "filename", "must be relative to data/");
 }
 
+// Found by fuzz_euroc: a name too long to stat threw std::filesystem_error.
+TEST(EurocReader, RejectsImageNameTooLongToStat) {
+  EurocFixture fixture;
+  fixture.camera_rows[1] = "1050000000,sub/" + std::string(5000, 'h') + ".png";
+  fixture.write("euroc_image_name_too_long");
+  expectError(fixture, fixture.cameraCsv(), 3, "filename", "listed but absent");
+}
+
 TEST(EurocReader, RejectsCameraRowWithoutFilename) {
   EurocFixture fixture;
   fixture.camera_rows[2] = "1100000000";
