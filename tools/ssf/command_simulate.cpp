@@ -33,11 +33,17 @@ struct SimulateOptions {
   bool color = false;      ///< BGR images instead of grayscale
 };
 
-/// config dir: $SSF_CONFIG_DIR, else the source tree's config/ this binary was built from.
+/// config dir: $SSF_CONFIG_DIR, else the source tree's config/ this binary was built
+/// from, else <prefix>/share/ssf/config beside an installed binary.
 std::filesystem::path defaultConfigPath(const std::string& profile) {
-  const char* env = std::getenv("SSF_CONFIG_DIR");
-  const std::filesystem::path dir = env ? env : SSF_CONFIG_DIR;
-  return dir / "simulator" / (profile + ".yaml");
+  const std::filesystem::path relative = std::filesystem::path("simulator") / (profile + ".yaml");
+  if (const char* env = std::getenv("SSF_CONFIG_DIR")) return std::filesystem::path(env) / relative;
+  const std::filesystem::path source_tree = std::filesystem::path(SSF_CONFIG_DIR) / relative;
+  std::error_code ec;
+  if (std::filesystem::exists(source_tree, ec)) return source_tree;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) return exe.parent_path().parent_path() / "share" / "ssf" / "config" / relative;
+  return source_tree;
 }
 
 void parseResolution(const std::string& text, int* width, int* height) {
