@@ -18,5 +18,6 @@ ssf_add_library(NAME estimator
     src/msckf_health.cpp
     src/msckf_filter.cpp
     src/msckf_estimator.cpp
+    src/relative_pose_measurement.cpp
 
   LINK_PUBLIC Eigen3::Eigen)

@@ -7,6 +7,7 @@ add_executable(ssf
   ssf/command_degrade.cpp
   ssf/command_evaluate.cpp
   ssf/command_run.cpp
+  ssf/estimator_factory.cpp
   ssf/ground_truth_lookup.cpp
 )
 target_link_libraries(ssf PRIVATE ssf::datasets CLI11::CLI11 nlohmann_json::nlohmann_json ssf_warnings)

@@ -1,4 +1,4 @@
-// `ssf run --estimator msckf|imu-dead-reckoning DATASET --out traj.txt
+// `ssf run --estimator NAME DATASET --out traj.txt
 //   [--degrade PRESET | --degrade-config FILE] [--seed N] [--init static|ground-truth]
 //   [--frontend-config FILE] [--diagnostics diag.json]`
 // Runs one estimator over a dataset (optionally degraded on the fly, without copying
@@ -14,8 +14,10 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core/mat.hpp>
 
 #include "commands.h"
+#include "estimator_factory.h"
 #include "ground_truth_lookup.h"
 #include "progress.h"
 #include "ssf/datasets/atomic_output.h"
@@ -23,13 +25,8 @@
 #include "ssf/datasets/trajectory.h"
 #include "ssf/degradations/degradation_config.h"
 #include "ssf/degradations/degraded_sequence.h"
-#include "ssf/estimator/dead_reckoning.h"
 #include "ssf/estimator/input_error.h"
-#include "ssf/estimator/msckf_estimator.h"
 #include "ssf/estimator/runner.h"
-#include "ssf/frontends/klt_observation_source.h"
-#include "ssf/frontends/tracker_config.h"
-#include "ssf/frontends/tracker_factory.h"
 
 namespace ssf::cli {
 namespace {
@@ -44,6 +41,9 @@ struct RunOptions {
   std::string init = "static";          ///< static | ground-truth
   std::string frontend_config;          ///< feature tracker YAML; empty = built-in defaults
   std::string diagnostics;              ///< diagnostics JSON; empty = not written
+  std::string model;                    ///< learned model file; empty = shipped default
+  std::string estimator_config;         ///< estimator YAML; empty = defaults
+  std::string measurements;             ///< per-frame learned measurements CSV; empty = not written
 };
 
 Image toImage(cv::Mat mat) {
@@ -84,38 +84,6 @@ std::optional<DegradationConfig> degradationConfig(const RunOptions& options) {
   return config;
 }
 
-struct EstimatorBundle {
-  std::unique_ptr<Estimator> estimator;
-  std::shared_ptr<TrackerObservationSource> observations;  ///< MSCKF only
-};
-
-EstimatorBundle makeEstimator(const RunOptions& options, const Sequence& sequence) {
-  const CameraCalibration& camera = sequence.cameras.front().calibration;
-  EstimatorBundle bundle;
-  if (options.estimator == "imu-dead-reckoning") {
-    DeadReckoningOptions dr;
-    dr.noise = sequence.imu_calibration.noise;
-    dr.time_offset_ns = camera.time_offset_ns;
-    bundle.estimator = std::make_unique<ImuDeadReckoning>(dr);
-    return bundle;
-  }
-  const FeatureTrackerOptions tracker_options =
-      options.frontend_config.empty() ? FeatureTrackerOptions{} : loadFeatureTrackerOptions(options.frontend_config);
-  if (options.frontend_config.empty()) std::cout << "# feature tracker: built-in defaults\n";
-  std::cout << "# effective feature tracker config\n" << toYaml(tracker_options);
-  bundle.observations = std::make_shared<TrackerObservationSource>(
-      makeFeatureTracker(tracker_options, CameraModel(camera.intrinsics)));
-  MsckfEstimatorOptions msckf;
-  msckf.filter.imu_noise = sequence.imu_calibration.noise;
-  msckf.filter.T_B_C = camera.T_B_C;
-  msckf.filter.time_offset_s = nsToSeconds(camera.time_offset_ns);
-  msckf.filter.focal_length_px = 0.5 * (camera.intrinsics.fx + camera.intrinsics.fy);
-  auto source = bundle.observations;
-  bundle.estimator =
-      std::make_unique<MsckfEstimator>(msckf, [source](const FrameInput& frame) { return (*source)(frame); });
-  return bundle;
-}
-
 nlohmann::json diagnosticsJson(const RunOptions& options, const Sequence& sequence,
                                const std::optional<DegradationConfig>& degradation, const RunResult& result,
                                const EstimatorBundle& bundle) {
@@ -151,12 +119,7 @@ nlohmann::json diagnosticsJson(const RunOptions& options, const Sequence& sequen
   j["failure_events"] = events;
   j["counters"] = d.counters;
   j["timings_ms"] = d.timings_ms;
-  if (bundle.observations) {
-    const ObservationSourceStats& s = bundle.observations->stats();
-    j["frontend"] = {{"frames_tracked", s.frames},
-                     {"mean_observations",
-                      s.frames > 0 ? static_cast<double>(s.observations) / static_cast<double>(s.frames) : 0.0}};
-  }
+  if (bundle.add_diagnostics) bundle.add_diagnostics(j);
   return j;
 }
 
@@ -187,7 +150,12 @@ int runRun(const RunOptions& options) {
   const std::vector<GroundTruthState>& gt = sequence.ground_truth;
   input.ground_truth_state = [&gt, td](TimestampNs t_cam) { return groundTruthStateAt(gt, t_cam + td); };
 
-  EstimatorBundle bundle = makeEstimator(options, sequence);
+  EstimatorRequest request;
+  request.name = options.estimator;
+  request.frontend_config = options.frontend_config;
+  request.model = options.model;
+  request.estimator_config = options.estimator_config;
+  EstimatorBundle bundle = makeEstimator(request, sequence);
   if (from_ground_truth) std::cout << "NOTE: initialized from ground truth (benchmarking mode)\n";
   ProgressPrinter progress("run " + options.estimator);
   RunnerOptions runner;
@@ -199,6 +167,14 @@ int runRun(const RunOptions& options) {
   const nlohmann::json diagnostics = diagnosticsJson(options, sequence, degradation, result, bundle);
   if (!options.diagnostics.empty()) {
     writeFileAtomically(options.diagnostics, [&](std::ostream& out) { out << diagnostics.dump(2) << "\n"; });
+  }
+  if (!options.measurements.empty()) {
+    if (!bundle.measurement_rows) {
+      throw InputError(options.measurements, 0, "--measurements", options.estimator + " has no learned front end");
+    }
+    writeFileAtomically(options.measurements, [&](std::ostream& out) {
+      for (const std::string& row : bundle.measurement_rows()) out << row << "\n";
+    });
   }
 
   std::cout << options.estimator << ": " << result.diagnostics.frames << " frames ("
@@ -221,9 +197,11 @@ int runRun(const RunOptions& options) {
 Command registerRun(CLI::App& app) {
   auto options = std::make_shared<RunOptions>();
   CLI::App* sub = app.add_subcommand("run", "Run an estimator over a dataset and write its trajectory (TUM)");
-  sub->add_option("--estimator,-e", options->estimator, "Estimator: msckf, imu-dead-reckoning")
+  std::string names;
+  for (const std::string& n : estimatorNames()) names += (names.empty() ? "" : ", ") + n;
+  sub->add_option("--estimator,-e", options->estimator, "Estimator: " + names)
       ->required()
-      ->check(CLI::IsMember({"msckf", "imu-dead-reckoning"}));
+      ->check(CLI::IsMember(estimatorNames()));
   sub->add_option("dataset", options->dataset, "Dataset folder (EuRoC ASL or KITTI raw)")->required();
   sub->add_option("--out,-o", options->output, "Trajectory file to write (TUM)")->required();
   auto* preset = sub->add_option("--degrade", options->degrade_preset, "Degrade on the fly with a preset: none, vision, all")
@@ -238,6 +216,12 @@ Command registerRun(CLI::App& app) {
   sub->add_option("--frontend-config", options->frontend_config, "Feature tracker YAML (config/frontends/klt.yaml)")
       ->check(CLI::ExistingFile);
   sub->add_option("--diagnostics", options->diagnostics, "Write diagnostics JSON here");
+  sub->add_option("--model", options->model, "Learned model file (default: the shipped weights for the estimator)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--estimator-config", options->estimator_config, "Estimator YAML (config/estimators/)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--measurements", options->measurements,
+                  "Write the learned front end's per-frame relative poses and masks (CSV)");
   return {sub, [options] { return runRun(*options); }};
 }
 
