@@ -21,3 +21,12 @@ ssf_add_library(NAME estimator
     src/relative_pose_measurement.cpp
 
   LINK_PUBLIC Eigen3::Eigen)
+
+# ssf::optimizer — the sliding-window Ceres problem (IMU preintegration, learned and
+# visual residuals, marginalization). A separate target so the filter and its tests
+# never link Ceres.
+ssf_add_library(NAME optimizer
+  SOURCES
+    src/optimizer/pose_manifold.cpp
+
+  LINK_PUBLIC ssf::estimator Ceres::ceres)
