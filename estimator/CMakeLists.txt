@@ -17,8 +17,10 @@ ssf_add_library(NAME estimator
     src/msckf_update.cpp
     src/msckf_health.cpp
     src/msckf_filter.cpp
+    src/msckf_relative_pose_update.cpp
     src/msckf_estimator.cpp
     src/relative_pose_measurement.cpp
+    src/neural_odometry.cpp
 
   LINK_PUBLIC Eigen3::Eigen)
 
@@ -28,5 +30,17 @@ ssf_add_library(NAME estimator
 ssf_add_library(NAME optimizer
   SOURCES
     src/optimizer/pose_manifold.cpp
+    src/optimizer/imu_preintegration.cpp
+    src/optimizer/imu_factor.cpp
+    src/optimizer/marginalization.cpp
+    src/optimizer/se3_jacobian.cpp
+    src/optimizer/relative_pose_factor.cpp
+    src/optimizer/reprojection_factor.cpp
+    src/optimizer/sliding_window_options.cpp
+    src/optimizer/robust_loss.cpp
+    src/optimizer/learned_residual_weighting.cpp
+    src/optimizer/sliding_window_estimator.cpp
+    src/optimizer/sliding_window_config.cpp
 
-  LINK_PUBLIC ssf::estimator Ceres::ceres)
+  LINK_PUBLIC ssf::estimator Ceres::ceres
+  LINK_PRIVATE yaml-cpp)

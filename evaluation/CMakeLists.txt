@@ -11,6 +11,8 @@ ssf_add_library(NAME evaluation
     src/degradation_split.cpp
     src/evaluate.cpp
     src/evaluation_json.cpp
+    src/relative_pose_csv.cpp
+    src/mask_analysis.cpp
   LINK_PUBLIC ssf::datasets nlohmann_json::nlohmann_json)
 # The label structs (ssf/degradations/labels.h) are all the split needs; link the
 # library when it is part of the build, else use its header alone.

@@ -7,5 +7,8 @@ ssf_add_library(NAME report
     src/gnuplot.cpp
     src/writer.cpp
     src/evaluation_report.cpp
+    src/comparison_tables.cpp
+    src/comparison_figures.cpp
+    src/comparison_report.cpp
   LINK_PUBLIC ssf::evaluation nlohmann_json::nlohmann_json
   LINK_PRIVATE ssf::datasets)

@@ -14,7 +14,16 @@ ssf_add_library(NAME simulator
     src/mav_scenario.cpp
     src/handheld_scenario.cpp
     src/scenario.cpp
+    src/still_start.cpp
     src/simulation_config.cpp
     src/simulation.cpp
+    src/flow_ground_truth.cpp
+    src/spline_fit.cpp
+    src/room_around_path.cpp
+    src/street_along_route.cpp
+    src/euroc_flight_simulation.cpp
+    src/kitti_drive_simulation.cpp
   LINK_PUBLIC ssf::estimator ssf::datasets opencv_core
-  LINK_PRIVATE yaml-cpp)
+  LINK_PRIVATE yaml-cpp Ceres::ceres)
+# Flow ground truth writes its validity masks as PNG.
+target_link_libraries(ssf_simulator PRIVATE opencv_imgcodecs)

@@ -7,14 +7,46 @@ add_executable(ssf
   ssf/command_degrade.cpp
   ssf/command_evaluate.cpp
   ssf/command_run.cpp
+  ssf/command_masks.cpp
   ssf/estimator_factory.cpp
+  ssf/msckf_config.cpp
   ssf/ground_truth_lookup.cpp
 )
+# ssf run / ssf compare: the shared run pipeline and the comparison (one concern per file).
+target_sources(ssf PRIVATE
+  ssf/run_pipeline.cpp
+  ssf/command_compare.cpp
+  ssf/compare_experiment.cpp
+  ssf/compare_hash.cpp
+  ssf/compare_datasets.cpp
+  ssf/compare_runs.cpp
+  ssf/compare_scoring.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/default_experiment.cpp)
+# config/experiments/default.yaml compiled in (regenerated when the file changes).
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/default_experiment.cpp
+  COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/config/experiments/default.yaml
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/default_experiment.cpp -DFUNCTION=embeddedDefaultExperimentYaml
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/ssf/embed_text.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/config/experiments/default.yaml ${CMAKE_CURRENT_SOURCE_DIR}/ssf/embed_text.cmake
+  COMMENT "Embedding the default experiment")
+target_link_libraries(ssf PRIVATE yaml-cpp)
 target_link_libraries(ssf PRIVATE ssf::datasets CLI11::CLI11 nlohmann_json::nlohmann_json ssf_warnings)
 target_link_libraries(ssf PRIVATE ssf::evaluation ssf::report ssf::degradations)
 target_link_libraries(ssf PRIVATE ssf::simulator)
 target_link_libraries(ssf PRIVATE ssf::estimator ssf::frontends)
+target_link_libraries(ssf PRIVATE ssf::optimizer)
 # Where `ssf simulate` finds config/simulator/<profile>.yaml unless $SSF_CONFIG_DIR says otherwise.
 set_source_files_properties(ssf/command_simulate.cpp PROPERTIES
   COMPILE_DEFINITIONS SSF_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 install(TARGETS ssf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# ssf train and the neural-* estimators (learned/, libtorch), only with SSF_WITH_TORCH.
+if(SSF_WITH_TORCH)
+  target_sources(ssf PRIVATE ssf/command_train.cpp)
+  target_link_libraries(ssf PRIVATE ssf::learned)
+  target_compile_definitions(ssf PRIVATE SSF_HAVE_TORCH)
+  set_source_files_properties(ssf/command_train.cpp PROPERTIES
+    COMPILE_DEFINITIONS SSF_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  # Where the neural-* estimators find the shipped weights unless --model says otherwise.
+  set_property(SOURCE ssf/estimator_factory.cpp APPEND PROPERTY
+    COMPILE_DEFINITIONS SSF_MODEL_DIR="${PROJECT_SOURCE_DIR}/learned/models")
+endif()

@@ -11,6 +11,7 @@ PACKAGES=(
   libtorch-dev
   libopenblas0-openmp libopenblas-openmp-dev libtcmalloc-minimal4
   gnuplot-nox
+  chromium
   clang libclang-rt-14-dev
   python3
 )

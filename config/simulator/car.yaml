@@ -4,6 +4,7 @@
 profile: car
 seed: 1
 duration_s: 60.0
+still_start_s: 0.0               # rest this long at the first pose, then ease in over 1 s (1-2 s for --init static) [s]
 start_time_s: 1000000000.0
 camera:
   width: 256

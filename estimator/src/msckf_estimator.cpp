@@ -11,11 +11,24 @@ double elapsedMs(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-MsckfEstimator::MsckfEstimator(MsckfEstimatorOptions options, FeatureFrontend frontend)
-    : options_(std::move(options)), frontend_(std::move(frontend)), filter_(options_.filter) {}
+MsckfEstimator::MsckfEstimator(MsckfEstimatorOptions options, FeatureFrontend frontend,
+                               std::shared_ptr<RelativePoseSource> relative_poses)
+    : options_(std::move(options)),
+      frontend_(std::move(frontend)),
+      relative_poses_(std::move(relative_poses)),
+      filter_(options_.filter) {}
 
 void MsckfEstimator::initializeFromState(const ImuState& state) {
-  filter_.initialize(state);
+  // The known state is the IMU state; calibration priors (extrinsic, td) stay as configured.
+  const MsckfInitialStd& known = options_.filter.known_state_initial_std;
+  MsckfInitialStd start = options_.filter.initial_std;
+  start.attitude_rad = known.attitude_rad;
+  start.yaw_rad = known.yaw_rad;
+  start.position_m = known.position_m;
+  start.velocity_mps = known.velocity_mps;
+  start.gyro_bias_radps = known.gyro_bias_radps;
+  start.accel_bias_mps2 = known.accel_bias_mps2;
+  filter_.initialize(state, start);
   diagnostics_.initialized_from_ground_truth = true;
   diagnostics_.initialized_at_ns = state.t_ns;
 }
@@ -23,6 +36,7 @@ void MsckfEstimator::initializeFromState(const ImuState& state) {
 void MsckfEstimator::feedImu(const ImuSample& sample) {
   ++diagnostics_.imu_samples;
   filter_.feedImu(sample);
+  if (relative_poses_) relative_poses_->feedImu(sample);
   if (!filter_.initialized()) {
     init_buffer_.push_back(sample);
     const double keep_s = options_.static_init.window_s + 0.1;
@@ -44,14 +58,35 @@ void MsckfEstimator::feedFrame(const FrameInput& frame) {
     frontend_ms_ += elapsedMs(start);
     ++frontend_calls_;
   }
+  std::optional<RelativePoseMeasurement> relative_pose;
+  if (relative_poses_) {
+    // Every frame, missing ones included: the source keeps its own pairing and state.
+    const auto start = std::chrono::steady_clock::now();
+    relative_pose = relative_poses_->feedFrame(frame);
+    relative_pose_ms_ += elapsedMs(start);
+    ++relative_pose_calls_;
+  }
   if (!filter_.initialized()) {
+    // Frames of the still window, for the visual stillness check.
+    if (!missing) init_frames_.emplace_back(frame.t_ns, observations);
+    const double window_s = options_.static_init.window_s;
+    while (!init_frames_.empty() && nsToSeconds(frame.t_ns - init_frames_.front().first) > window_s) init_frames_.pop_front();
     const StaticInitResult init = initializeStatic(init_buffer_, options_.static_init);
     if (!init.state) return;
+    if (init_frames_.size() >= 2) {
+      const std::string moving = visualMotionReason(init_frames_.front().second, init_frames_.back().second,
+                                                    options_.filter.focal_length_px, options_.static_init);
+      if (!moving.empty()) {
+        ++static_init_rejected_visually_;
+        return;
+      }
+    }
+    init_frames_.clear();
     filter_.initialize(*init.state);
     init_buffer_.clear();
     diagnostics_.initialized_at_ns = init.state->t_ns;
   }
-  pending_.push_back({frame.t_ns, std::move(observations), missing});
+  pending_.push_back({frame.t_ns, std::move(observations), missing, std::move(relative_pose)});
   processPending();
 }
 
@@ -61,12 +96,26 @@ void MsckfEstimator::processPending() {
     pending_.pop_front();
     const auto start = std::chrono::steady_clock::now();
     const MsckfFrameReport report = filter_.feedFrame(frame.t_ns, frame.observations, frame.missing);
+    if (frame.relative_pose && report.cloned && !report.diverged) {
+      const RelativePoseUpdateResult update = filter_.feedRelativePose(*frame.relative_pose);
+      relative_pose_applied_ += update.outcome == RelativePoseOutcome::kApplied ? 1 : 0;
+      relative_pose_rejected_ += update.outcome == RelativePoseOutcome::kRejectedGate ? 1 : 0;
+      relative_pose_skipped_ += update.outcome == RelativePoseOutcome::kNoClones || update.outcome == RelativePoseOutcome::kInvalid ? 1 : 0;
+    } else if (frame.relative_pose) {
+      ++relative_pose_skipped_;
+    }
     filter_ms_ += elapsedMs(start);
     ++filter_calls_;
+    if (relative_poses_ && filter_.failures().size() > failures_seen_) {
+      // The filter re-initialized: the source's recurrent state belongs to the old run.
+      failures_seen_ = filter_.failures().size();
+      relative_poses_->reset();
+    }
     if (!report.processed) continue;
     features_observed_ += static_cast<double>(frame.observations.size());
     features_used_ += report.features_used;
     features_rejected_ += report.features_rejected_gate;
+    features_failed_triangulation_ += report.features_failed_triangulation;
     trajectory_.push_back({frame.t_ns, filter_.state().imu.pose()});
   }
 }
@@ -83,10 +132,18 @@ EstimatorDiagnostics MsckfEstimator::diagnostics() const {
   d.counters["mean_features_observed"] = features_observed_ / frames;
   d.counters["mean_features_used"] = features_used_ / frames;
   d.counters["mean_features_rejected_gate"] = features_rejected_ / frames;
+  d.counters["mean_features_failed_triangulation"] = features_failed_triangulation_ / frames;
   d.counters["imu_samples_dropped"] = static_cast<double>(filter_.droppedImuSamples());
   d.counters["failures"] = static_cast<double>(filter_.failures().size());
+  d.counters["static_init_rejected_visually"] = static_cast<double>(static_init_rejected_visually_);
   if (frontend_calls_ > 0) d.timings_ms["frontend"] = frontend_ms_ / static_cast<double>(frontend_calls_);
   if (filter_calls_ > 0) d.timings_ms["filter"] = filter_ms_ / static_cast<double>(filter_calls_);
+  if (relative_poses_) {
+    d.counters["relative_pose_applied"] = static_cast<double>(relative_pose_applied_);
+    d.counters["relative_pose_rejected_gate"] = static_cast<double>(relative_pose_rejected_);
+    d.counters["relative_pose_skipped"] = static_cast<double>(relative_pose_skipped_);
+    if (relative_pose_calls_ > 0) d.timings_ms["relative_pose_source"] = relative_pose_ms_ / static_cast<double>(relative_pose_calls_);
+  }
   return d;
 }
 

@@ -13,8 +13,12 @@ namespace ssf {
 
 MsckfFilter::MsckfFilter(MsckfOptions options) : options_(std::move(options)), gate_(options_.chi2_confidence) {}
 
-void MsckfFilter::initialize(const ImuState& state) {
-  state_ = MsckfState(state, options_);
+void MsckfFilter::initialize(const ImuState& state) { initialize(state, options_.initial_std); }
+
+void MsckfFilter::initialize(const ImuState& state, const MsckfInitialStd& initial_std) {
+  MsckfOptions start = options_;
+  start.initial_std = initial_std;
+  state_ = MsckfState(state, start);
   initialized_ = true;
   imu_first_estimate_ = state_.imu;
   last_good_ = state_;
@@ -203,6 +207,18 @@ void MsckfFilter::update(const std::vector<std::uint64_t>& ids, MsckfFrameReport
   report->measurement_rows += rows;
   compressMeasurement(H, r);
   ekfUpdate(state_, H, r, sigma2);
+}
+
+RelativePoseUpdateResult MsckfFilter::feedRelativePose(const RelativePoseMeasurement& m) {
+  if (!initialized_) return {};
+  const MsckfRelativePoseOptions& o = options_.relative_pose;
+  const double scale = (m.image_missing || m.imu_missing) ? o.missing_input_variance_scale : 1.0;
+  const RelativePoseUpdateResult result = updateRelativePose(state_, m.t_prev_ns, m.t_curr_ns, m.T_prev_curr,
+                                                             scale * m.variance, options_.first_estimate_jacobians, o, gate_);
+  if (result.outcome == RelativePoseOutcome::kApplied && !checkFilterHealth(state_, options_.divergence)) {
+    last_good_ = state_;
+  }
+  return result;
 }
 
 void MsckfFilter::recover(TimestampNs t_cam_ns, TimestampNs t_imu_ns, const std::string& reason) {

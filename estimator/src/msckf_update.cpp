@@ -111,10 +111,14 @@ void compressMeasurement(Eigen::MatrixXd& H, Eigen::VectorXd& r) {
 }
 
 bool ekfUpdate(MsckfState& state, const Eigen::MatrixXd& H, const Eigen::VectorXd& r, double sigma2) {
+  return ekfUpdate(state, H, r, Eigen::MatrixXd(sigma2 * Eigen::MatrixXd::Identity(H.rows(), H.rows())));
+}
+
+bool ekfUpdate(MsckfState& state, const Eigen::MatrixXd& H, const Eigen::VectorXd& r, const Eigen::MatrixXd& R) {
   if (H.rows() == 0) return true;
   const Eigen::MatrixXd PHt = state.P * H.transpose();
   Eigen::MatrixXd S = H * PHt;
-  S.diagonal().array() += sigma2;
+  S += R;
   const Eigen::LLT<Eigen::MatrixXd> llt(S);
   if (llt.info() != Eigen::Success) return false;
   const Eigen::MatrixXd K = llt.solve(PHt.transpose()).transpose();

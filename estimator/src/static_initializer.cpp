@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <unordered_map>
 
 namespace ssf {
 namespace {
@@ -68,6 +69,34 @@ StaticInitResult initializeStatic(const std::vector<ImuSample>& samples, const S
   state.gyro_bias = gyro.mean;
   result.state = state;
   return result;
+}
+
+FeatureDisparity featureDisparity(const FrameObservations& first, const FrameObservations& last, double focal_px) {
+  std::unordered_map<std::uint64_t, Eigen::Vector2d> before;
+  for (const FeatureObservation& o : first) before.emplace(o.id, o.xy);
+  FeatureDisparity d;
+  double sum = 0.0;
+  for (const FeatureObservation& o : last) {
+    const auto it = before.find(o.id);
+    if (it == before.end()) continue;
+    sum += focal_px * (o.xy - it->second).norm();
+    ++d.common;
+  }
+  d.mean_px = d.common > 0 ? sum / d.common : 0.0;
+  return d;
+}
+
+std::string visualMotionReason(const FrameObservations& first, const FrameObservations& last, double focal_px,
+                               const StaticInitOptions& options) {
+  const FeatureDisparity d = featureDisparity(first, last, focal_px);
+  std::ostringstream why;
+  if (static_cast<int>(first.size()) >= options.min_common_features &&
+      (d.common < options.min_common_features || 2 * d.common < static_cast<int>(first.size()))) {
+    why << "moving: " << d.common << " of " << first.size() << " features still tracked over the still window";
+  } else if (d.mean_px > options.max_disparity_px) {
+    why << "moving: features moved " << d.mean_px << " px on average > " << options.max_disparity_px;
+  }
+  return why.str();
 }
 
 }  // namespace ssf

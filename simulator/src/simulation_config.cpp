@@ -331,6 +331,7 @@ SimulationConfig parseSimulationConfig(const std::string& text, const std::strin
   SimulationConfig c = defaultSimulationConfig(*profile);
   top.read("seed", &c.seed);
   top.read("duration_s", &c.duration_s, 0.5, 1e5);
+  top.read("still_start_s", &c.still_start_s, 0.0, 1e4);
   double start_s = nsToSeconds(c.start_time_ns);
   top.read("start_time_s", &start_s, 0.0, 9e9);
   c.start_time_ns = secondsToNs(start_s);

@@ -51,3 +51,62 @@ ssf_add_gtest(NAME estimator_msckf_simulation_test
   SOURCES msckf_simulation_test.cpp
   LINK ssf::estimator
   LABELS estimator integration)
+
+# Sliding-window estimator (estimator/optimizer/): its factors' analytic Jacobians
+# against numeric differences through the pose manifold.
+ssf_add_gtest(NAME estimator_sliding_window_factors_test
+  SOURCES sliding_window_factors_test.cpp
+  LINK ssf::optimizer
+  LABELS estimator unit)
+
+# msckf-learned: the relative-pose EKF update (Jacobians, invariance, gating) and a
+# ground-truth-replaying relative-pose source on the feature-level simulation.
+ssf_add_gtest(NAME estimator_msckf_relative_pose_test
+  SOURCES msckf_relative_pose_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)
+
+# Neural-only odometry integrates relative poses from a (torch-free) replaying source.
+ssf_add_gtest(NAME estimator_neural_odometry_test
+  SOURCES neural_odometry_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)
+
+# MSCKF static initialization with the visual stillness check (feature disparity).
+ssf_add_gtest(NAME estimator_msckf_static_init_test
+  SOURCES msckf_static_init_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)
+
+# IMU preintegration, IMU factor and marginalization (estimator/optimizer/): closed
+# forms, bias Jacobians and the covariance against Monte-Carlo, the factor's analytic
+# Jacobians against numeric ones through the manifold, and the marginalization prior
+# against full-window solutions (linear toy, nonlinear IMU chain).
+ssf_add_gtest(NAME estimator_optimizer_factors_test
+  SOURCES imu_preintegration_test.cpp imu_factor_test.cpp marginalization_test.cpp
+  LINK ssf::optimizer
+  LABELS estimator unit)
+
+# Preintegrated deltas against ground-truth deltas on the real EuRoC V1_02 flight.
+ssf_add_gtest(NAME estimator_imu_preintegration_real_data_test
+  SOURCES imu_preintegration_real_data_test.cpp
+  LINK ssf::optimizer ssf::datasets
+  LABELS estimator real_data)
+
+# The sliding-window estimator on the feature-level simulation (classical, hybrid with a
+# replayed noisy relative-pose source) and its YAML; then missing frames / IMU holes and
+# an injected divergence.
+ssf_add_gtest(NAME estimator_sliding_window_estimator_test
+  SOURCES sliding_window_estimator_test.cpp
+  LINK ssf::optimizer
+  LABELS estimator integration)
+
+ssf_add_gtest(NAME estimator_sliding_window_robustness_test
+  SOURCES sliding_window_robustness_test.cpp
+  LINK ssf::optimizer
+  LABELS estimator integration)
+
+ssf_add_gtest(NAME estimator_sliding_window_health_test
+  SOURCES sliding_window_health_test.cpp
+  LINK ssf::optimizer
+  LABELS estimator integration)

@@ -49,3 +49,12 @@ add_test(NAME evaluation_cli_labels_and_report
           --labels ${_eval_data}/est_102s_labels.csv --kitti-lengths 1 2 --report ${CMAKE_CURRENT_BINARY_DIR}/cli_report)
 set_tests_properties(evaluation_cli_labels_and_report PROPERTIES LABELS "evaluation;cli"
   PASS_REGULAR_EXPRESSION "per degradation.*blur_noise.*clean.*occlusion.*wrote report [^\n]*report.html")
+
+# Fusion-mask selection rates (paper Fig. 4/5) on the hand-made pairs in data/masks/.
+ssf_add_gtest(NAME evaluation_masks_test SOURCES mask_analysis_test.cpp LINK ssf::evaluation LABELS evaluation unit)
+# `ssf masks` on the same files: the per-label table (hand-computed means) and the output files.
+add_test(NAME evaluation_cli_masks
+  COMMAND $<TARGET_FILE:ssf> masks --measurements ${_eval_data}/masks/measurements.csv --gt ${_eval_data}/masks/gt.csv
+          --labels ${_eval_data}/masks/labels.csv --angular-bin-width 25 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_masks)
+set_tests_properties(evaluation_cli_masks PROPERTIES LABELS "evaluation;cli"
+  PASS_REGULAR_EXPRESSION "all +6   0.683   0.380\n  clean +3   0.567   0.467\n  occlusion +2   0.900   0.250\n  blur_noise +1   0.600     n/a\n  missing_imu +1   0.600     n/a\nwrote ")

@@ -3,3 +3,9 @@ ssf_add_gtest(NAME report_test
   SOURCES report_test.cpp example_report_test.cpp
   LINK ssf::report
   LABELS report unit)
+
+# The paper-style comparison report (report/comparison_report.h) from hand-made results.
+ssf_add_gtest(NAME report_comparison_test
+  SOURCES comparison_report_test.cpp
+  LINK ssf::report
+  LABELS report unit)

@@ -30,3 +30,27 @@ ssf_add_gtest(NAME tools_run_observation_source_test
   SOURCES run_observation_source_test.cpp
   LINK ssf::frontends opencv_imgproc
   LABELS tools frontends)
+
+# `ssf compare` (compare_cli_test.cmake) on config/experiments/quick.yaml: the first run
+# is the fixture; the rerun (cache, determinism) and the headless-Chromium screenshot use it.
+set(SSF_COMPARE_TEST_DIR "${CMAKE_CURRENT_BINARY_DIR}/compare_cli")
+find_program(SSF_CHROMIUM NAMES chromium chromium-browser google-chrome)
+foreach(compare_case quick rerun bad_yaml screenshot)
+  add_test(NAME tools_compare_${compare_case}
+    COMMAND ${CMAKE_COMMAND} -DSSF=$<TARGET_FILE:ssf> -DWORK=${SSF_COMPARE_TEST_DIR}
+            -DEXPERIMENT=${PROJECT_SOURCE_DIR}/config/experiments/quick.yaml -DCASE=${compare_case}
+            -DCHROMIUM=${SSF_CHROMIUM} -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_cli_test.cmake)
+  set_tests_properties(tools_compare_${compare_case} PROPERTIES LABELS "tools;cli;compare" TIMEOUT 600)
+endforeach()
+set_tests_properties(tools_compare_quick PROPERTIES FIXTURES_SETUP ssf_compare_quick)
+set_tests_properties(tools_compare_rerun tools_compare_screenshot PROPERTIES FIXTURES_REQUIRED ssf_compare_quick)
+# The screenshot reads what the rerun rewrites (atomically); keep them apart anyway.
+set_tests_properties(tools_compare_screenshot PROPERTIES DEPENDS tools_compare_rerun)
+
+# Experiment YAML parsing and the cache's stable hash (tools/ssf/compare_experiment.h).
+ssf_add_gtest(NAME tools_compare_experiment_test
+  SOURCES compare_experiment_test.cpp ${PROJECT_SOURCE_DIR}/tools/ssf/compare_experiment.cpp
+          ${PROJECT_SOURCE_DIR}/tools/ssf/compare_hash.cpp
+  LINK ssf::degradations ssf::evaluation ssf::datasets yaml-cpp
+  LABELS tools compare)
+target_include_directories(tools_compare_experiment_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/ssf)

@@ -14,19 +14,16 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/core/mat.hpp>
 
 #include "commands.h"
 #include "estimator_factory.h"
-#include "ground_truth_lookup.h"
+#include "run_pipeline.h"
 #include "progress.h"
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/datasets/dataset.h"
 #include "ssf/datasets/trajectory.h"
 #include "ssf/degradations/degradation_config.h"
-#include "ssf/degradations/degraded_sequence.h"
 #include "ssf/estimator/input_error.h"
-#include "ssf/estimator/runner.h"
 
 namespace ssf::cli {
 namespace {
@@ -46,33 +43,6 @@ struct RunOptions {
   std::string measurements;             ///< per-frame learned measurements CSV; empty = not written
 };
 
-Image toImage(cv::Mat mat) {
-  auto pixels = std::make_shared<cv::Mat>(std::move(mat));
-  Image image;
-  image.width = pixels->cols;
-  image.height = pixels->rows;
-  image.channels = pixels->channels();
-  image.stride = pixels->step[0];
-  image.data = pixels->data;
-  image.owner = pixels;
-  return image;
-}
-
-/// Runner input straight from the clean sequence's camera 0.
-RunnerInput cleanInput(const Sequence& sequence) {
-  RunnerInput input;
-  input.imu = sequence.imu;
-  const CameraStream& camera = sequence.cameras.front();
-  for (std::size_t i = 0; i < camera.frames.size(); ++i) {
-    FrameSlot slot;
-    slot.t_ns = camera.frames[i].t_ns;
-    slot.index = i;
-    input.frames.push_back(slot);
-  }
-  input.load_image = [&camera](const FrameSlot& slot) { return toImage(camera.loadImage(slot.index)); };
-  return input;
-}
-
 std::optional<DegradationConfig> degradationConfig(const RunOptions& options) {
   std::optional<DegradationConfig> config;
   if (!options.degrade_config.empty()) {
@@ -84,87 +54,34 @@ std::optional<DegradationConfig> degradationConfig(const RunOptions& options) {
   return config;
 }
 
-nlohmann::json diagnosticsJson(const RunOptions& options, const Sequence& sequence,
-                               const std::optional<DegradationConfig>& degradation, const RunResult& result,
-                               const EstimatorBundle& bundle) {
-  const EstimatorDiagnostics& d = result.diagnostics;
-  nlohmann::json j;
-  j["estimator"] = options.estimator;
-  j["dataset"] = options.dataset;
-  j["sequence"] = sequence.name;
-  // Benchmarking shortcut: the estimator did not have to initialize itself.
-  j["initialized_from_ground_truth"] = d.initialized_from_ground_truth;
-  j["initialization"] = d.initialized_from_ground_truth ? "ground-truth (benchmarking, not a real start)" : "static";
-  j["initialized"] = d.initialized_at_ns.has_value();
-  j["initialized_at_s"] = d.initialized_at_ns ? nlohmann::json(nsToSeconds(*d.initialized_at_ns)) : nlohmann::json();
-  if (degradation) {
-    j["degradation"] = {{"source", options.degrade_config.empty() ? "preset " + options.degrade_preset
-                                                                  : options.degrade_config},
-                        {"seed", degradation->seed},
-                        {"yaml", toYaml(*degradation)}};
-  } else {
-    j["degradation"] = nullptr;
-  }
-  j["imu_samples"] = d.imu_samples;
-  j["frames"] = d.frames;
-  j["frames_missing"] = d.frames_missing;
-  j["poses"] = result.trajectory.size();
-  j["wall_time_s"] = result.wall_time_s;
-  j["frames_per_second"] = result.wall_time_s > 0 ? static_cast<double>(d.frames) / result.wall_time_s : 0.0;
-  j["failures"] = d.failures.size();
-  nlohmann::json events = nlohmann::json::array();
-  for (const FailureEvent& f : d.failures) {
-    events.push_back({{"t_ns", f.t_ns}, {"t_s", nsToSeconds(f.t_ns)}, {"reason", f.reason}});
-  }
-  j["failure_events"] = events;
-  j["counters"] = d.counters;
-  j["timings_ms"] = d.timings_ms;
-  if (bundle.add_diagnostics) bundle.add_diagnostics(j);
-  return j;
-}
-
 int runRun(const RunOptions& options) {
   if (!std::filesystem::exists(options.dataset)) {
     throw InputError(options.dataset, 0, "", "dataset folder does not exist");
   }
   const std::optional<DegradationConfig> degradation = degradationConfig(options);
-  Sequence sequence = readDataset(options.dataset);
-  if (sequence.cameras.empty()) throw InputError(options.dataset, 0, "", "dataset has no camera");
-  if (sequence.imu.empty()) throw InputError(options.dataset, 0, "", "dataset has no IMU samples");
+  const Sequence sequence = readDataset(options.dataset);
   const bool from_ground_truth = options.init == "ground-truth";
-  if (from_ground_truth && sequence.ground_truth.empty()) {
-    throw InputError(options.dataset, 0, "", "--init ground-truth needs ground truth, and the dataset has none");
-  }
+  if (degradation) std::cout << "# effective degradation config\n" << toYaml(*degradation);
 
-  std::unique_ptr<DegradedSequence> degraded;  // outlives `input`, whose loader refers to it
-  RunnerInput input;
-  if (degradation) {
-    std::cout << "# effective degradation config\n" << toYaml(*degradation);
-    degraded = std::make_unique<DegradedSequence>(sequence, *degradation);
-    input = degraded->runnerInput(0);
-  } else {
-    input = cleanInput(sequence);
-  }
-  // Ground truth is on the IMU clock: t_imu = t_cam + td.
-  const TimestampNs td = sequence.cameras.front().calibration.time_offset_ns;
-  const std::vector<GroundTruthState>& gt = sequence.ground_truth;
-  input.ground_truth_state = [&gt, td](TimestampNs t_cam) { return groundTruthStateAt(gt, t_cam + td); };
-
-  EstimatorRequest request;
-  request.name = options.estimator;
-  request.frontend_config = options.frontend_config;
-  request.model = options.model;
-  request.estimator_config = options.estimator_config;
-  EstimatorBundle bundle = makeEstimator(request, sequence);
+  PipelineRequest request;
+  request.estimator.name = options.estimator;
+  request.estimator.frontend_config = options.frontend_config;
+  request.estimator.model = options.model;
+  request.estimator.estimator_config = options.estimator_config;
+  request.degradation = degradation;
+  request.initialize_from_ground_truth = from_ground_truth;
   if (from_ground_truth) std::cout << "NOTE: initialized from ground truth (benchmarking mode)\n";
   ProgressPrinter progress("run " + options.estimator);
-  RunnerOptions runner;
-  runner.initialize_from_ground_truth = from_ground_truth;
-  runner.progress = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
-  const RunResult result = runEstimator(*bundle.estimator, input, runner);
+  request.progress = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
+  const PipelineResult pipeline = runPipeline(sequence, request);
+  const RunResult& result = pipeline.run;
+  const EstimatorBundle& bundle = pipeline.bundle;
 
   writeTrajectory(result.trajectory, options.output, TrajectoryFormat::kTum);
-  const nlohmann::json diagnostics = diagnosticsJson(options, sequence, degradation, result, bundle);
+  DiagnosticsSources sources;
+  sources.dataset = options.dataset;
+  sources.degradation_source = options.degrade_config.empty() ? "preset " + options.degrade_preset : options.degrade_config;
+  const nlohmann::json diagnostics = runDiagnosticsJson(request, sources, sequence, pipeline);
   if (!options.diagnostics.empty()) {
     writeFileAtomically(options.diagnostics, [&](std::ostream& out) { out << diagnostics.dump(2) << "\n"; });
   }

@@ -18,5 +18,8 @@ Command registerSimulate(CLI::App& app);
 Command registerDegrade(CLI::App& app);
 Command registerEvaluate(CLI::App& app);
 Command registerRun(CLI::App& app);
+Command registerMasks(CLI::App& app);
+Command registerCompare(CLI::App& app);
+Command registerTrain(CLI::App& app);  ///< only built with SSF_HAVE_TORCH
 
 }  // namespace ssf::cli

@@ -1,14 +1,27 @@
 // One place that knows every estimator (see estimator_factory.h).
 #include "estimator_factory.h"
+#include "msckf_config.h"
 
 #include <iostream>
 
 #include "ssf/estimator/dead_reckoning.h"
 #include "ssf/estimator/input_error.h"
 #include "ssf/estimator/msckf_estimator.h"
+#include "ssf/estimator/optimizer/sliding_window_config.h"
+#include "ssf/estimator/optimizer/sliding_window_estimator.h"
 #include "ssf/frontends/klt_observation_source.h"
 #include "ssf/frontends/tracker_config.h"
 #include "ssf/frontends/tracker_factory.h"
+#ifdef SSF_HAVE_TORCH
+#include <cstdlib>
+#include <filesystem>
+
+#include "ssf/estimator/neural_odometry.h"
+#include "ssf/learned/learned_frontend.h"
+#endif
+#ifndef SSF_MODEL_DIR
+#define SSF_MODEL_DIR ""
+#endif
 
 namespace ssf::cli {
 namespace {
@@ -54,14 +67,193 @@ MsckfEstimatorOptions msckfOptionsFor(const Sequence& sequence) {
   return msckf;
 }
 
+/// Sensor values from the dataset, then the estimator YAML's `msckf` section.
+MsckfEstimatorOptions msckfOptionsFor(const EstimatorRequest& request, const Sequence& sequence) {
+  MsckfEstimatorOptions msckf = msckfOptionsFor(sequence);
+  if (!request.estimator_config.empty()) applyMsckfConfig(request.estimator_config, msckf);
+  if (request.verbose) std::cout << "# effective MSCKF config\n" << msckfConfigYaml(msckf);
+  return msckf;
+}
+
 EstimatorBundle makeMsckf(const EstimatorRequest& request, const Sequence& sequence) {
   auto source = makeKltSource(request, sequence);
   EstimatorBundle bundle;
-  bundle.estimator = std::make_unique<MsckfEstimator>(msckfOptionsFor(sequence),
+  bundle.estimator = std::make_unique<MsckfEstimator>(msckfOptionsFor(request, sequence),
                                                       [source](const FrameInput& frame) { return (*source)(frame); });
   addFrontendStats(source, bundle);
   return bundle;
 }
+
+/// Sliding window: sensor values from the dataset, then the estimator YAML's
+/// `sliding_window` section; the mode and name follow the estimator name.
+optimizer::SlidingWindowOptions slidingWindowOptionsFor(const EstimatorRequest& request, const Sequence& sequence,
+                                                        optimizer::SlidingWindowMode mode) {
+  const CameraCalibration& camera = sequence.cameras.front().calibration;
+  optimizer::SlidingWindowOptions options;
+  options.imu_noise = sequence.imu_calibration.noise;
+  options.T_B_C = camera.T_B_C;
+  options.time_offset_s = nsToSeconds(camera.time_offset_ns);
+  options.visual.focal_length_px = 0.5 * (camera.intrinsics.fx + camera.intrinsics.fy);
+  if (!request.estimator_config.empty()) {
+    options = optimizer::loadSlidingWindowOptions(request.estimator_config, options);
+  }
+  options.mode = mode;
+  options.name = request.name;
+  if (request.verbose) std::cout << "# effective sliding-window config\n" << optimizer::toYaml(options);
+  return options;
+}
+
+/// optimizer-classical: IMU preintegration + inverse-depth reprojection of the KLT tracks.
+EstimatorBundle makeOptimizerClassical(const EstimatorRequest& request, const Sequence& sequence) {
+  auto source = makeKltSource(request, sequence);
+  EstimatorBundle bundle;
+  bundle.estimator = std::make_unique<optimizer::SlidingWindowEstimator>(
+      slidingWindowOptionsFor(request, sequence, optimizer::SlidingWindowMode::kClassical), nullptr,
+      [source](const FrameInput& frame) { return (*source)(frame); });
+  addFrontendStats(source, bundle);
+  return bundle;
+}
+
+#ifdef SSF_HAVE_TORCH
+/// Shipped weights learned/models/<variant>.pt: $SSF_MODEL_DIR, else the source tree
+/// this binary was built from, else <prefix>/share/ssf/models beside an installed binary.
+std::filesystem::path defaultModelPath(const std::string& variant) {
+  const std::string file = variant + ".pt";
+  if (const char* env = std::getenv("SSF_MODEL_DIR")) return std::filesystem::path(env) / file;
+  const std::filesystem::path source_tree = std::filesystem::path(SSF_MODEL_DIR) / file;
+  std::error_code ec;
+  if (std::filesystem::exists(source_tree, ec)) return source_tree;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) return exe.parent_path().parent_path() / "share" / "ssf" / "models" / file;
+  return source_tree;
+}
+
+/// neural-vo | neural-direct | neural-soft | neural-hard: the paper's neural-only odometry.
+EstimatorBundle makeNeuralOdometry(const EstimatorRequest& request, const Sequence& sequence,
+                                   const std::string& variant) {
+  const std::filesystem::path model = request.model.empty() ? defaultModelPath(variant) : std::filesystem::path(request.model);
+  if (!std::filesystem::exists(model)) {
+    throw InputError(model.string(), 0, "--model",
+                     "model file not found (train one with `ssf train`, see learned/train_shipped.sh)");
+  }
+  learned::LearnedFrontendOptions frontend;
+  frontend.time_offset_ns = sequence.cameras.front().calibration.time_offset_ns;
+  std::shared_ptr<RelativePoseSource> source = learned::loadLearnedFrontend(model, frontend);
+  if (source->name() != "learned-" + variant) {
+    throw InputError(model.string(), 0, "--model",
+                     "is a " + source->name() + " model but the estimator asks for neural-" + variant);
+  }
+  if (request.verbose) std::cout << "# learned model: " << model.string() << " (" << source->name() << ")\n";
+  NeuralOdometryOptions options;
+  options.name = "neural-" + variant;
+  options.time_offset_ns = frontend.time_offset_ns;
+  auto estimator = std::make_unique<NeuralOdometry>(source, options);
+  const NeuralOdometry* odometry = estimator.get();
+  EstimatorBundle bundle;
+  bundle.estimator = std::move(estimator);
+  bundle.measurement_rows = [odometry] {
+    std::vector<std::string> rows = {relativePoseCsvHeader()};
+    for (const RelativePoseMeasurement& m : odometry->measurements()) rows.push_back(toCsvRow(m));
+    return rows;
+  };
+  bundle.add_diagnostics = [odometry, model](nlohmann::json& j) {
+    j["learned"] = {{"model", model.string()}, {"measurements", odometry->measurements().size()}};
+  };
+  return bundle;
+}
+
+/// msckf-learned: the MSCKF plus a relative-pose update between consecutive clones
+/// from the learned front end (default weights: the soft-fusion model).
+EstimatorBundle makeMsckfLearned(const EstimatorRequest& request, const Sequence& sequence) {
+  const std::filesystem::path model = request.model.empty() ? defaultModelPath("soft") : std::filesystem::path(request.model);
+  if (!std::filesystem::exists(model)) {
+    throw InputError(model.string(), 0, "--model",
+                     "model file not found (train one with `ssf train`, see learned/train_shipped.sh)");
+  }
+  learned::LearnedFrontendOptions frontend;
+  frontend.time_offset_ns = sequence.cameras.front().calibration.time_offset_ns;
+  std::shared_ptr<RelativePoseSource> learned_source = learned::loadLearnedFrontend(model, frontend);
+  if (request.verbose) std::cout << "# learned model: " << model.string() << " (" << learned_source->name() << ")\n";
+  auto source = makeKltSource(request, sequence);
+  auto recorder = std::make_shared<std::vector<RelativePoseMeasurement>>();
+  // Records what the source said, for --measurements, on its way to the filter.
+  class RecordingSource final : public RelativePoseSource {
+   public:
+    RecordingSource(std::shared_ptr<RelativePoseSource> inner, std::shared_ptr<std::vector<RelativePoseMeasurement>> out)
+        : inner_(std::move(inner)), out_(std::move(out)) {}
+    std::string name() const override { return inner_->name(); }
+    void feedImu(const ImuSample& sample) override { inner_->feedImu(sample); }
+    std::optional<RelativePoseMeasurement> feedFrame(const FrameInput& frame) override {
+      auto m = inner_->feedFrame(frame);
+      if (m) out_->push_back(*m);
+      return m;
+    }
+    void reset() override { inner_->reset(); }
+
+   private:
+    std::shared_ptr<RelativePoseSource> inner_;
+    std::shared_ptr<std::vector<RelativePoseMeasurement>> out_;
+  };
+  EstimatorBundle bundle;
+  bundle.estimator = std::make_unique<MsckfEstimator>(msckfOptionsFor(request, sequence),
+                                                      [source](const FrameInput& frame) { return (*source)(frame); },
+                                                      std::make_shared<RecordingSource>(learned_source, recorder));
+  addFrontendStats(source, bundle);
+  const auto frontend_stats = bundle.add_diagnostics;
+  bundle.add_diagnostics = [frontend_stats, recorder, model](nlohmann::json& j) {
+    frontend_stats(j);
+    j["learned"] = {{"model", model.string()}, {"measurements", recorder->size()}};
+  };
+  bundle.measurement_rows = [recorder] {
+    std::vector<std::string> rows = {relativePoseCsvHeader()};
+    for (const RelativePoseMeasurement& m : *recorder) rows.push_back(toCsvRow(m));
+    return rows;
+  };
+  return bundle;
+}
+
+/// hybrid-direct | hybrid-soft | hybrid-hard (IMU + learned relative poses of that fusion
+/// variant) and optimizer-full (IMU + learned + KLT reprojection; default weights: soft).
+EstimatorBundle makeHybrid(const EstimatorRequest& request, const Sequence& sequence, const std::string& variant,
+                           optimizer::SlidingWindowMode mode) {
+  const std::filesystem::path model = request.model.empty() ? defaultModelPath(variant) : std::filesystem::path(request.model);
+  if (!std::filesystem::exists(model)) {
+    throw InputError(model.string(), 0, "--model",
+                     "model file not found (train one with `ssf train`, see learned/train_shipped.sh)");
+  }
+  learned::LearnedFrontendOptions frontend;
+  frontend.time_offset_ns = sequence.cameras.front().calibration.time_offset_ns;
+  std::shared_ptr<RelativePoseSource> learned_source = learned::loadLearnedFrontend(model, frontend);
+  if (mode == optimizer::SlidingWindowMode::kHybrid && learned_source->name() != "learned-" + variant) {
+    throw InputError(model.string(), 0, "--model",
+                     "is a " + learned_source->name() + " model but the estimator asks for hybrid-" + variant);
+  }
+  if (request.verbose) std::cout << "# learned model: " << model.string() << " (" << learned_source->name() << ")\n";
+  std::shared_ptr<TrackerObservationSource> klt;
+  FeatureFrontend features;
+  if (mode == optimizer::SlidingWindowMode::kFull) {
+    klt = makeKltSource(request, sequence);
+    features = [klt](const FrameInput& frame) { return (*klt)(frame); };
+  }
+  auto estimator = std::make_unique<optimizer::SlidingWindowEstimator>(slidingWindowOptionsFor(request, sequence, mode),
+                                                                        learned_source, features);
+  const optimizer::SlidingWindowEstimator* window = estimator.get();
+  EstimatorBundle bundle;
+  bundle.estimator = std::move(estimator);
+  if (klt) addFrontendStats(klt, bundle);
+  const auto frontend_stats = bundle.add_diagnostics;
+  bundle.add_diagnostics = [frontend_stats, window, model](nlohmann::json& j) {
+    if (frontend_stats) frontend_stats(j);
+    j["learned"] = {{"model", model.string()}, {"measurements", window->learnedMeasurements().size()}};
+  };
+  bundle.measurement_rows = [window] {
+    std::vector<std::string> rows = {relativePoseCsvHeader()};
+    for (const RelativePoseMeasurement& m : window->learnedMeasurements()) rows.push_back(toCsvRow(m));
+    return rows;
+  };
+  return bundle;
+}
+#endif
 
 }  // namespace
 
@@ -69,6 +261,18 @@ const std::vector<std::string>& estimatorNames() {
   static const std::vector<std::string> names = {
       "msckf",
       "imu-dead-reckoning",
+      "optimizer-classical",
+#ifdef SSF_HAVE_TORCH
+      "hybrid-direct",
+      "hybrid-soft",
+      "hybrid-hard",
+      "optimizer-full",
+      "neural-vo",
+      "neural-direct",
+      "neural-soft",
+      "neural-hard",
+      "msckf-learned",
+#endif
   };
   return names;
 }
@@ -77,6 +281,19 @@ EstimatorBundle makeEstimator(const EstimatorRequest& request, const Sequence& s
   if (sequence.cameras.empty()) throw InputError("", 0, "estimator", "the dataset has no camera");
   if (request.name == "imu-dead-reckoning") return makeDeadReckoning(sequence);
   if (request.name == "msckf") return makeMsckf(request, sequence);
+  if (request.name == "optimizer-classical") return makeOptimizerClassical(request, sequence);
+#ifdef SSF_HAVE_TORCH
+  for (const char* variant : {"direct", "soft", "hard"}) {
+    if (request.name == std::string("hybrid-") + variant) {
+      return makeHybrid(request, sequence, variant, optimizer::SlidingWindowMode::kHybrid);
+    }
+  }
+  if (request.name == "optimizer-full") return makeHybrid(request, sequence, "soft", optimizer::SlidingWindowMode::kFull);
+  for (const char* variant : {"vo", "direct", "soft", "hard"}) {
+    if (request.name == std::string("neural-") + variant) return makeNeuralOdometry(request, sequence, variant);
+  }
+  if (request.name == "msckf-learned") return makeMsckfLearned(request, sequence);
+#endif
   throw InputError("", 0, "estimator", "unknown estimator '" + request.name + "'");
 }
 

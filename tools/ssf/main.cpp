@@ -16,6 +16,11 @@ int main(int argc, char** argv) {
       ssf::cli::registerDegrade(app),
       ssf::cli::registerEvaluate(app),
       ssf::cli::registerRun(app),
+      ssf::cli::registerMasks(app),
+      ssf::cli::registerCompare(app),
+#ifdef SSF_HAVE_TORCH
+      ssf::cli::registerTrain(app),  // learned/ (libtorch)
+#endif
 
   };
 

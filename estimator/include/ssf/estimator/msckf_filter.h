@@ -31,8 +31,10 @@
 #include "ssf/estimator/estimator.h"
 #include "ssf/estimator/feature_observation.h"
 #include "ssf/estimator/msckf_options.h"
+#include "ssf/estimator/msckf_relative_pose_update.h"
 #include "ssf/estimator/msckf_state.h"
 #include "ssf/estimator/msckf_update.h"
+#include "ssf/estimator/relative_pose_measurement.h"
 
 namespace ssf {
 
@@ -53,6 +55,8 @@ class MsckfFilter {
 
   /// Starts the filter at `state` (IMU clock) with the initial covariance of the options.
   void initialize(const ImuState& state);
+  /// The same with another initial covariance (e.g. options.known_state_initial_std).
+  void initialize(const ImuState& state, const MsckfInitialStd& initial_std);
   bool initialized() const { return initialized_; }
 
   /// Non-finite samples and samples not after the previous one are dropped (counted).
@@ -60,6 +64,11 @@ class MsckfFilter {
 
   /// One camera frame at camera time t_cam_ns. `image_missing`: the frame carries no image.
   MsckfFrameReport feedFrame(TimestampNs t_cam_ns, const FrameObservations& observations, bool image_missing = false);
+
+  /// Relative-pose update (msckf-learned) between the clones of the measurement's two
+  /// frames; call after feedFrame() of its current frame. Never declares a divergence
+  /// itself: a rejected measurement is only counted.
+  RelativePoseUpdateResult feedRelativePose(const RelativePoseMeasurement& measurement);
 
   const MsckfState& state() const { return state_; }
   const MsckfOptions& options() const { return options_; }

@@ -35,6 +35,14 @@ struct MsckfDivergenceOptions {
   double reinit_covariance_inflation = 10.0;  ///< initial variances are multiplied by this at re-initialization [-]
 };
 
+/// The learned relative-pose update between consecutive clones (msckf_relative_pose_update.h).
+struct MsckfRelativePoseOptions {
+  double variance_scale = 1.0;                ///< multiplies the measurement's variance [-]
+  double missing_input_variance_scale = 100.0;///< further factor when the network saw a missing image or IMU window [-]
+  bool chi2_gating = true;                    ///< reject measurements failing the 6-dof chi-square test
+  double chi2_multiplier = 1.0;               ///< scales the gate threshold [-]
+};
+
 struct MsckfOptions {
   ImuNoise imu_noise;                  ///< continuous-time IMU noise densities
   SE3 T_B_C;                           ///< camera -> body extrinsic (initial value when estimated)
@@ -54,8 +62,16 @@ struct MsckfOptions {
   bool estimate_extrinsic = false;       ///< online camera-IMU extrinsic calibration (6 states)
   bool estimate_time_offset = false;     ///< online camera-IMU time-offset calibration (1 state)
 
-  MsckfInitialStd initial_std;           ///< initial covariance
+  MsckfInitialStd initial_std;           ///< initial covariance (static initialization)
+  /// Initial covariance when started from a known state (--init ground-truth, benchmarking).
+  /// Its error is ~0, so initial_std (0.57 deg attitude, 0.29 deg/s gyro bias) let weak,
+  /// track-correlated KLT measurements steer attitude and gyro bias. Measured (ssf run
+  /// --init ground-truth, 60 s 256x128 seed 1, FEJ on, t_rel posyaw): MAV 2.16 -> 1.81 %,
+  /// car 23.3 -> 2.34 % (r_rel 19.3 -> 0.31 deg/100m), handheld 4.88 -> 2.76 %.
+  /// Only the IMU-state entries are used; the calibration priors come from initial_std.
+  MsckfInitialStd known_state_initial_std{0.001, 0.001, 0.001, 0.01, 0.0002, 0.05, 0.01, 0.01, 0.005};
   MsckfDivergenceOptions divergence;     ///< divergence detection and recovery
+  MsckfRelativePoseOptions relative_pose;  ///< used only when relative-pose measurements are fed (msckf-learned)
 
   double normalizedNoise() const { return pixel_noise_px / focal_length_px; }  ///< [normalized units]
 };

@@ -83,4 +83,8 @@ void compressMeasurement(Eigen::MatrixXd& H, Eigen::VectorXd& r);
 /// the state unchanged) when S is not positive definite.
 bool ekfUpdate(MsckfState& state, const Eigen::MatrixXd& H, const Eigen::VectorXd& r, double sigma2);
 
+/// The same with a full measurement noise covariance R (rows x rows), e.g. the
+/// learned relative-pose measurement's per-axis variances.
+bool ekfUpdate(MsckfState& state, const Eigen::MatrixXd& H, const Eigen::VectorXd& r, const Eigen::MatrixXd& R);
+
 }  // namespace ssf

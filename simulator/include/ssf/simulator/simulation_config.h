@@ -115,6 +115,7 @@ struct SimulationConfig {
   MotionProfile profile = MotionProfile::kMav;
   std::uint64_t seed = 1;              ///< all randomness: world, motion, IMU noise, pixel noise
   double duration_s = 30.0;            ///< [s]
+  double still_start_s = 0.0;          ///< the platform rests this long before the profile's motion eases in (still_start.h); 0 = none [s]
   TimestampNs start_time_ns = 1'000'000'000'000'000'000LL;  ///< timestamp of the first IMU sample [ns]
   CameraOptions camera;
   ImuOptions imu;

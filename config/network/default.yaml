@@ -1,0 +1,44 @@
+# Selective-fusion network, small CPU model (trains in minutes on 2 cores).
+# Form: learned/include/ssf/learned/network_config.h. Paper size: paper.yaml.
+network:
+  visual:
+    image_width: 128          # px, network input (multiple of 64)
+    image_height: 64          # px
+    color: false              # gray: 2 stacked channels
+    channel_multiplier: 0.25  # FlowNetS widths x 0.25 (16 .. 256 channels)
+    feature_size: 128         # a_V length (paper 256)
+  inertial:
+    window_samples: 10        # IMU window resampled to 10 samples (200 Hz/20 Hz and 100 Hz/10 Hz alike)
+    fc_size: 64               # per-sample FC (paper 128)
+    hidden_size: 64           # BiLSTM hidden per direction (paper 128) -> a_I of 128
+    layers: 2
+    dropout: 0.2
+  fusion:
+    variant: soft             # vo | direct | soft | hard (ssf train --variant overrides)
+    temperature_start: 1.0    # Gumbel-softmax, hard only
+    temperature_end: 0.5
+    anneal_epochs: 3
+  regressor:
+    hidden_size: 128          # LSTM hidden (paper 512)
+    layers: 2
+    bidirectional: false      # causal: streams with a carried hidden state
+    dropout: 0.2
+    streaming: carry          # carry | window (re-run over the last `window` frames)
+    window: 8
+training:
+  sequence_length: 8          # frame pairs per subsequence
+  stride: 8                   # frames between subsequence starts
+  batch_size: 8
+  epochs: 8                   # budget: ~5 min per variant on 2 busy shared cores
+  patience: 3                 # early stopping
+  learning_rate: 0.001        # Adam (from scratch, small model)
+  weight_decay: 0.0
+  grad_clip: 5.0
+  kappa: 1.0                  # MSE(t) + kappa MSE(r) on unit-variance targets
+  loss: mse                   # mse (+ nll_weight x NLL for the variance head) | nll
+  nll_weight: 0.1
+  seed: 1
+  augmentation: all           # degradation preset drawn on the fly: none | vision | all
+  augment_probability: 0.5    # fraction of subsequences drawn degraded
+  threads: 2
+  max_frames_per_sequence: 0  # 0 = all

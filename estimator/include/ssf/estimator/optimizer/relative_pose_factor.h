@@ -1,0 +1,35 @@
+#pragma once
+// The learned relative-pose residual between two pose blocks (pose_manifold.h):
+//   r = S · Log(ΔT⁻¹ · T_i⁻¹ · T_j)          (6, SE3 tangent order [rho; phi] of se3.h)
+// with ΔT the measured T_{B(i) B(j)} and S a square-root information (upper
+// triangular or diagonal, 6x6). Analytic tangent Jacobians (pose_manifold.h's
+// convention: stored in the first 6 of 7 columns). With E = ΔT⁻¹ T_i⁻¹ T_j and the
+// pose perturbation (δp, δθ) ≡ SE3 right perturbation ξ = [Rᵀ δp; δθ]:
+//   ∂r/∂δ_j =  S Jr⁻¹(r) · diag(R_jᵀ, I)
+//   ∂r/∂δ_i = −S Jr⁻¹(r) · Ad(T_j⁻¹ T_i) · diag(R_iᵀ, I)
+// (E Exp(ξ_j) on the right; T_i Exp(ξ_i) gives E Exp(−Ad(T_ij⁻¹) ξ_i)).
+#include <ceres/sized_cost_function.h>
+
+#include "ssf/estimator/optimizer/pose_manifold.h"
+#include "ssf/estimator/se3.h"
+
+namespace ssf::optimizer {
+
+class RelativePoseFactor final : public ceres::SizedCostFunction<6, kPoseSize, kPoseSize> {
+ public:
+  RelativePoseFactor(const SE3& T_i_j_measured, const Matrix6d& sqrt_information)
+      : T_j_i_measured_(T_i_j_measured.inverse()), sqrt_information_(sqrt_information) {}
+
+  /// Diagonal weighting from a tangent variance [m^2 x3, rad^2 x3] (entries > 0).
+  static Matrix6d sqrtInformationFromVariance(const Vector6d& variance);
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+  const Matrix6d& sqrtInformation() const { return sqrt_information_; }
+
+ private:
+  SE3 T_j_i_measured_;   ///< ΔT⁻¹
+  Matrix6d sqrt_information_;
+};
+
+}  // namespace ssf::optimizer

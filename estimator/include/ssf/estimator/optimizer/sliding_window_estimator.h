@@ -1,0 +1,164 @@
+#pragma once
+// The sliding-window estimator (issue 9): a Ceres problem over the last N frames, each
+// with a pose block and a speed-bias block (pose_manifold.h), solved once per frame.
+//
+// Residuals, by mode (SlidingWindowMode):
+//  - IMU preintegration factors between consecutive frames (imu_factor.h), always;
+//  - learned relative poses T_{B(k-1) B(k)} from a RelativePoseSource (relative_pose_factor.h,
+//    weighted as LearnedResidualOptions documents), in hybrid and full modes;
+//  - inverse-depth reprojection of KLT tracks (reprojection_factor.h), anchored in the
+//    first window frame that saw the track, in classical and full modes;
+//  - the marginalization prior (marginalization.h): when the window exceeds N frames the
+//    oldest frame's blocks (and, with visual.marginalize_features, the inverse depths of
+//    the tracks anchored there) are eliminated by Schur complement; before the first
+//    marginalization a prior from the initial standard deviations on the first frame
+//    fixes the gauge (position and yaw).
+// Initialization: from a known state (initializeFromState, flagged in diagnostics) or a
+// static window (static_initializer.h: gravity alignment of roll/pitch, gyro bias, yaw 0).
+// Robustness:
+//  - a missing frame adds a frame with only its IMU factor (and a learned factor, if
+//    any, inflated by image_missing_variance_scale) and still records a pose;
+//  - a hole in the IMU stream longer than max_imu_gap_s is bridged by interpolated
+//    readings, its IMU factor keeping imu_gap_information_scale of its information; the
+//    learned factor of that interval is inflated by imu_missing_variance_scale when the
+//    network saw the missing window; non-finite, out-of-order or implausible samples are dropped;
+//  - visual gating after a first solve (VisualResidualOptions::chi2_gating): tracks failing
+//    the chi-square test are removed, frames most of whose observations fail lose their
+//    visual factors, IMU factors far above the window median (imu_gate_ratio) are down-weighted like a
+//    bridged hole, and the window is solved again;
+//  - a health check after each solve (FailureDetectionOptions): solver failure, non-finite
+//    state, implausible speed / bias / acceleration, the newest position jumping away from
+//    its IMU prediction, an exploding mean chi-square, or a run of frames whose features the
+//    state no longer explains (visual starvation) is reported as a FailureEvent (time,
+//    reason) and the window re-initializes from the last good state (constant-velocity
+//    extrapolation to the frame, initial stds inflated); for a starvation run, the last
+//    state before the run began.
+// Time offset td is fixed (t_imu = t_cam + td); a frame waits until the IMU reaches its
+// IMU time. Trajectory poses carry camera timestamps. Not thread-safe.
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "ssf/estimator/estimator.h"
+#include "ssf/estimator/msckf_estimator.h"  // FeatureFrontend
+#include "ssf/estimator/optimizer/sliding_window_options.h"
+#include "ssf/estimator/relative_pose_measurement.h"
+
+namespace ceres {
+class CostFunction;
+class LossFunction;
+}  // namespace ceres
+
+namespace ssf::optimizer {
+
+class ImuPreintegration;
+class ImuFactor;
+class MarginalizationPrior;
+class PoseManifold;
+
+class SlidingWindowEstimator final : public Estimator {
+ public:
+  /// `learned` is needed by hybrid/full modes, `frontend` by classical/full; either may be
+  /// null (hybrid without a source runs on the IMU alone). Throws std::invalid_argument
+  /// for options out of range.
+  SlidingWindowEstimator(SlidingWindowOptions options, std::shared_ptr<RelativePoseSource> learned = nullptr,
+                         FeatureFrontend frontend = nullptr);
+  ~SlidingWindowEstimator() override;
+
+  std::string name() const override;
+  void feedImu(const ImuSample& sample) override;
+  void feedFrame(const FrameInput& frame) override;
+  void initializeFromState(const ImuState& state) override;
+  std::optional<ImuState> currentState() const override;
+  const Trajectory& trajectory() const override { return trajectory_; }
+  EstimatorDiagnostics diagnostics() const override;
+
+  const SlidingWindowOptions& options() const { return options_; }
+  std::size_t windowFrames() const { return window_.size(); }
+  /// Learned measurements received (also before initialization), for `ssf run --measurements`.
+  const std::vector<RelativePoseMeasurement>& learnedMeasurements() const { return learned_log_; }
+
+ private:
+  struct WindowFrame;
+  struct Track;
+  struct PendingFrame {
+    TimestampNs t_cam_ns = 0;
+    std::size_t index = 0;
+    bool image_missing = false;
+    FrameObservations observations;
+    std::optional<RelativePoseMeasurement> learned;
+  };
+  /// One residual of the last solve, kept (with its cost) for the marginalization.
+  struct Residual {
+    const ceres::CostFunction* cost = nullptr;
+    const ceres::LossFunction* loss = nullptr;
+    std::vector<double*> blocks;
+    std::uint64_t track_id = 0;   ///< reprojection residuals: the track; else 0
+    bool visual = false;
+  };
+
+  bool usesLearned() const;
+  bool usesVisual() const;
+  bool imuCovers(TimestampNs t_imu_ns) const;
+  void processPending();
+  void processFrame(const PendingFrame& frame);
+  void startWindow(const ImuState& state, const PendingFrame& frame, double std_inflation, bool static_start);
+  void addObservations(const WindowFrame& frame, const FrameObservations& observations);
+  struct SolveResult {
+    double final_cost = 0.0;
+    int residual_dims = 0;
+    std::size_t features = 0;   ///< tracks in the problem
+  };
+  /// Builds the problem over the window and solves it; throws on a solver failure.
+  SolveResult solve(std::vector<Residual>& residuals, std::vector<std::unique_ptr<ceres::CostFunction>>& owned_costs);
+  /// Chi-square gating of tracks and frames after a solve; returns whether anything was removed.
+  bool gateVisual();
+  std::optional<std::string> checkState() const;
+  std::optional<std::string> checkSolve(const SolveResult& result, std::size_t observed_features);
+  void rejectOutlierTracks();
+  void marginalizeOldest(const std::vector<Residual>& residuals);
+  void dropOldestFrame(bool features_marginalized);
+  void recoverFromFailure(const PendingFrame& frame, const std::string& reason);
+  void trimImuBuffer();
+  ImuState frameState(const WindowFrame& frame) const;
+  bool triangulateTrack(Track& track);
+  void recordPose(const PendingFrame& frame);
+
+  SlidingWindowOptions options_;
+  std::shared_ptr<RelativePoseSource> learned_;
+  FeatureFrontend frontend_;
+  std::unique_ptr<PoseManifold> pose_manifold_;
+  std::unique_ptr<ceres::LossFunction> learned_loss_, visual_loss_;
+
+  std::vector<ImuSample> imu_;                  ///< buffered samples (trimmed)
+  std::optional<ImuState> init_state_;          ///< known or static start, until the first frame is processed
+  bool initialized_from_static_ = false;
+  std::deque<PendingFrame> pending_;
+  std::deque<std::unique_ptr<WindowFrame>> window_;   ///< stable block addresses
+  std::uint64_t next_frame_id_ = 1;
+  std::unordered_map<std::uint64_t, Track> tracks_;
+  std::unordered_set<std::uint64_t> outlier_ids_;
+  std::unique_ptr<MarginalizationPrior> prior_;
+  std::optional<ImuState> last_good_;
+  std::optional<ImuState> good_before_starvation_;  ///< last_good_ when the current starvation run began
+  int starved_frames_ = 0;                           ///< current run of visually starved frames
+  std::vector<RelativePoseMeasurement> learned_log_;
+
+  Trajectory trajectory_;
+  EstimatorDiagnostics diagnostics_;
+  struct Stats {
+    std::size_t solves = 0, iterations = 0, features = 0, learned_factors = 0, imu_gaps = 0;
+    std::size_t imu_dropped = 0, outlier_tracks = 0, marginalizations = 0, marginalization_fallbacks = 0;
+    std::size_t repropagations = 0, frames_skipped = 0;
+    std::size_t gated_tracks = 0, gated_frames = 0, gated_imu = 0, resolves = 0;
+    double frontend_ms = 0.0, learned_ms = 0.0, solve_ms = 0.0, marginalization_ms = 0.0;
+    std::size_t frontend_calls = 0, learned_calls = 0;
+  } stats_;
+};
+
+}  // namespace ssf::optimizer

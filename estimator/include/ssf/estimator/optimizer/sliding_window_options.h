@@ -1,0 +1,159 @@
+#pragma once
+// Options of the sliding-window estimator (sliding_window_estimator.h). One struct per
+// concern, in-class defaults with units; the YAML form (config/estimators/sliding_window.yaml)
+// is parsed and range-checked in one place (sliding_window_config.h). Sensor calibration
+// (IMU noise, T_B_C, td, focal length) comes from the dataset, not from this file.
+#include <optional>
+#include <string>
+
+#include "ssf/estimator/imu.h"
+#include "ssf/estimator/se3.h"
+#include "ssf/estimator/static_initializer.h"
+#include "ssf/estimator/triangulation.h"
+
+namespace ssf::optimizer {
+
+/// Which residuals join the IMU factors (issue 9: one optimizer, three modes).
+enum class SlidingWindowMode {
+  kHybrid,     ///< IMU + learned relative poses
+  kClassical,  ///< IMU + inverse-depth reprojection of KLT tracks (OKVIS-like)
+  kFull,       ///< IMU + learned + reprojection
+};
+
+enum class RobustLossKind { kNone, kHuber, kCauchy };
+
+struct RobustLossOptions {
+  RobustLossKind kind = RobustLossKind::kHuber;
+  double scale = 1.0;   ///< ceres loss parameter a, in whitened units (|r|² = a² is the kink) [-]
+};
+
+enum class LinearSolverKind { kDenseSchur, kSparseSchur, kDenseQr, kSparseNormalCholesky };
+
+struct SolverOptions {
+  LinearSolverKind linear_solver = LinearSolverKind::kDenseSchur;  ///< sparse_schur uses SuiteSparse
+  int max_iterations = 8;              ///< Levenberg-Marquardt iterations per frame [-]
+  double max_solver_time_s = 0.05;     ///< wall-time budget per frame [s]
+  int num_threads = 1;                 ///< Ceres threads [-]
+};
+
+/// How a learned RelativePoseMeasurement becomes a weighted residual.
+/// Effective variance (per tangent entry, [rho; phi] order):
+///   σ² = max(base, min_variance) · s_image · s_imu / w
+///   base    = the measurement's predicted variance when `use_predicted_variance` and the
+///             source predicts one, else `configured_variance_*`
+///   s_image = image_missing_variance_scale when the network saw a missing image, else 1
+///   s_imu   = imu_missing_variance_scale when it saw a missing IMU window, else 1
+///   w       = fusion gate (below), in [gate_min_weight, 1]
+/// Fusion gate (`gate`): `none` -> w = 1; `visual` -> w = w_min + (1 − w_min) · v^γ with
+/// v = visual_selection ∈ [0, 1] (the share of the visual feature the fusion mask kept,
+/// clamped; NaN counts as 1), γ = gate_exponent. Rationale: the IMU factor already
+/// carries the inertial information, so what a learned measurement adds beyond it is
+/// what the network took from the image; a mask that dropped most of the image says
+/// the measurement is mostly re-used inertial information and is down-weighted
+/// instead of being counted twice.
+struct LearnedResidualOptions {
+  bool use_predicted_variance = true;
+  double configured_translation_variance = 1e-4;  ///< [m^2] per axis, when no variance is predicted
+  double configured_rotation_variance = 3e-5;     ///< [rad^2] per axis
+  double min_translation_variance = 1e-6;         ///< floor on any translation variance [m^2]
+  double min_rotation_variance = 1e-8;            ///< floor on any rotation variance [rad^2]
+  double image_missing_variance_scale = 100.0;    ///< s_image [-] (>= 1)
+  double imu_missing_variance_scale = 4.0;        ///< s_imu [-] (>= 1)
+  enum class Gate { kNone, kVisual } gate = Gate::kNone;
+  double gate_min_weight = 0.1;                   ///< w_min [-] in (0, 1]
+  double gate_exponent = 1.0;                     ///< γ [-] > 0
+  RobustLossOptions loss{RobustLossKind::kHuber, 3.0};
+};
+
+struct VisualResidualOptions {
+  double pixel_noise_px = 1.0;        ///< reprojection std [px]
+  double focal_length_px = 460.0;     ///< converts pixels to normalized units [px] (from the camera)
+  int min_track_length = 3;           ///< observations in the window before a track is triangulated [-]
+  int max_features = 120;             ///< tracks in the problem per frame, longest first [-]
+  double outlier_threshold_px = 3.0;  ///< a track whose reprojection error exceeds this after a solve is dropped [px]
+  bool marginalize_features = true;   ///< tracks anchored in the marginalized frame go into the prior (VINS-Mono)
+  /// Gating after a first solve (as the MSCKF gates features), then one re-solve: a track whose
+  /// whitened reprojection χ² over its non-anchor views exceeds the `chi2_confidence` quantile
+  /// (dof = 2·views − 1, the depth is estimated) is removed; a frame where more than
+  /// `frame_outlier_fraction` of its (at least `frame_min_tracks`) observations fail the 2-dof
+  /// test loses all its visual observations instead (spatial or temporal misalignment).
+  bool chi2_gating = true;
+  double chi2_confidence = 0.999;     ///< gate quantile [-] in (0, 1); each track is re-tested at every solve
+  double frame_outlier_fraction = 0.5;  ///< [-] in (0, 1]
+  int frame_min_tracks = 6;           ///< [-] >= 1
+  TriangulationOptions triangulation; ///< initial depth of a track
+  RobustLossOptions loss{RobustLossKind::kHuber, 2.0};
+};
+
+/// Standard deviations of the prior on the first frame (and after re-initialization).
+struct InitialStdOptions {
+  double attitude_rad = 0.01;      ///< [rad]
+  double position_m = 0.01;        ///< [m]
+  double velocity_mps = 0.05;      ///< [m/s]; a static initialization uses its own (still) value below
+  double gyro_bias_radps = 0.005;  ///< [rad/s]
+  double accel_bias_mps2 = 0.05;   ///< [m/s^2]
+  double static_velocity_mps = 0.02;  ///< velocity std after a static initialization [m/s]
+};
+
+/// When a solution is declared a failure (then reported and re-initialized).
+struct FailureDetectionOptions {
+  double max_speed_mps = 50.0;            ///< plausible bound of the platform (set per profile in the YAML) [m/s]
+  double max_gyro_bias_radps = 0.5;       ///< [rad/s]
+  double max_accel_bias_mps2 = 2.0;       ///< [m/s^2]
+  double max_acceleration_mps2 = 100.0;   ///< largest |v_k − v_{k−1}| / Δt between window frames [m/s^2]
+  double max_imu_accel_mps2 = 200.0;      ///< larger readings are dropped as implausible [m/s^2]
+  double max_imu_gyro_radps = 40.0;       ///< [rad/s]
+  double reinit_std_inflation = 10.0;     ///< initial stds are multiplied by this at re-initialization [-]
+  double max_position_jump_m = 1.0;       ///< newest solved position vs its IMU prediction from the previous frame [m]
+  double max_mean_chi2 = 100.0;           ///< 2·(final cost) / residual dimensions of the solve; ~1 when consistent [-]
+  /// Visual-inertial divergence: this many consecutive frames that observed at least
+  /// `starvation_min_observed` features but kept fewer than `starvation_min_tracks` in the
+  /// solve after gating (the state no longer explains the images) [-].
+  int max_starved_frames = 20;
+  int starvation_min_observed = 20;
+  int starvation_min_tracks = 5;
+};
+
+struct SlidingWindowOptions {
+  SlidingWindowMode mode = SlidingWindowMode::kClassical;
+  std::string name;                    ///< Estimator::name(); empty: from the mode (not read from YAML)
+  int window_size = 10;                ///< frames in the window (pose + speed-bias each) [-], >= 2
+
+  // Sensors (filled from the dataset's calibration).
+  ImuNoise imu_noise;
+  SE3 T_B_C;                           ///< camera -> body
+  double time_offset_s = 0.0;          ///< td, t_imu = t_cam + td (fixed) [s]
+
+  double max_imu_gap_s = 0.03;         ///< a larger hole between IMU samples is a missing IMU window [s]
+  double imu_gap_information_scale = 0.01;  ///< the IMU factor bridging a hole keeps this share of its information [-]
+  /// An IMU factor whose whitened χ² after the first solve exceeds this many times the median
+  /// of the window's IMU factors is treated like a bridged hole (imu_gap_information_scale)
+  /// from then on: a misaligned or shifted IMU window the images contradict (issue 9,
+  /// --degrade all). 0 disables [-]. Relative, not a χ²(15) quantile: on `ssf simulate`
+  /// datasets the factors' χ² is ~1e-3 (median), far below 15 (the calibration's IMU noise
+  /// overstates the real one), while on a consistent noise model it is ~15.
+  double imu_gate_ratio = 50.0;
+
+  SolverOptions solver;
+  LearnedResidualOptions learned;
+  VisualResidualOptions visual;
+  InitialStdOptions initial_std;
+  FailureDetectionOptions failure;
+  StaticInitOptions static_init;       ///< used unless initialized from a known state
+
+  double marginalization_eigenvalue_epsilon = 1e-8;  ///< relative; see marginalization.h [-]
+};
+
+/// The first option out of range: its YAML key (dotted) and what is wrong; nullopt when valid.
+struct OptionProblem {
+  std::string key;
+  std::string problem;
+};
+std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& options);
+
+std::string toString(SlidingWindowMode mode);
+std::string toString(RobustLossKind kind);
+std::string toString(LinearSolverKind kind);
+std::string toString(LearnedResidualOptions::Gate gate);
+
+}  // namespace ssf::optimizer

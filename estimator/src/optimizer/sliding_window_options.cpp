@@ -1,0 +1,93 @@
+#include "ssf/estimator/optimizer/sliding_window_options.h"
+
+namespace ssf::optimizer {
+
+std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
+  auto fail = [](const char* key, const char* problem) { return std::optional<OptionProblem>(OptionProblem{key, problem}); };
+  if (o.window_size < 2) return fail("window_size", "must be >= 2");
+  if (!(o.max_imu_gap_s > 0.0)) return fail("max_imu_gap_s", "must be > 0");
+  if (!(o.imu_gap_information_scale > 0.0 && o.imu_gap_information_scale <= 1.0)) {
+    return fail("imu_gap_information_scale", "must be in (0, 1]");
+  }
+  if (!(o.marginalization_eigenvalue_epsilon > 0.0 && o.marginalization_eigenvalue_epsilon < 1.0)) {
+    return fail("marginalization_eigenvalue_epsilon", "must be in (0, 1)");
+  }
+  if (!(o.imu_gate_ratio >= 0.0)) return fail("imu_gate_ratio", "must be >= 0");
+  if (o.solver.max_iterations < 1) return fail("solver.max_iterations", "must be >= 1");
+  if (!(o.solver.max_solver_time_s > 0.0)) return fail("solver.max_solver_time_s", "must be > 0");
+  if (o.solver.num_threads < 1) return fail("solver.num_threads", "must be >= 1");
+  const LearnedResidualOptions& l = o.learned;
+  if (!(l.configured_translation_variance > 0.0)) return fail("learned.configured_translation_variance", "must be > 0");
+  if (!(l.configured_rotation_variance > 0.0)) return fail("learned.configured_rotation_variance", "must be > 0");
+  if (!(l.min_translation_variance > 0.0)) return fail("learned.min_translation_variance", "must be > 0");
+  if (!(l.min_rotation_variance > 0.0)) return fail("learned.min_rotation_variance", "must be > 0");
+  if (!(l.image_missing_variance_scale >= 1.0)) return fail("learned.image_missing_variance_scale", "must be >= 1");
+  if (!(l.imu_missing_variance_scale >= 1.0)) return fail("learned.imu_missing_variance_scale", "must be >= 1");
+  if (!(l.gate_min_weight > 0.0 && l.gate_min_weight <= 1.0)) return fail("learned.gate_min_weight", "must be in (0, 1]");
+  if (!(l.gate_exponent > 0.0)) return fail("learned.gate_exponent", "must be > 0");
+  if (!(l.loss.scale > 0.0)) return fail("learned.loss_scale", "must be > 0");
+  const VisualResidualOptions& v = o.visual;
+  if (!(v.pixel_noise_px > 0.0)) return fail("visual.pixel_noise_px", "must be > 0");
+  if (!(v.focal_length_px > 0.0)) return fail("visual.focal_length_px", "must be > 0");
+  if (v.min_track_length < 2) return fail("visual.min_track_length", "must be >= 2");
+  if (v.max_features < 0) return fail("visual.max_features", "must be >= 0");
+  if (!(v.outlier_threshold_px > 0.0)) return fail("visual.outlier_threshold_px", "must be > 0");
+  if (!(v.loss.scale > 0.0)) return fail("visual.loss_scale", "must be > 0");
+  if (!(v.chi2_confidence > 0.0 && v.chi2_confidence < 1.0)) return fail("visual.chi2_confidence", "must be in (0, 1)");
+  if (!(v.frame_outlier_fraction > 0.0 && v.frame_outlier_fraction <= 1.0)) {
+    return fail("visual.frame_outlier_fraction", "must be in (0, 1]");
+  }
+  if (v.frame_min_tracks < 1) return fail("visual.frame_min_tracks", "must be >= 1");
+  if (!(v.triangulation.min_depth_m > 0.0 && v.triangulation.max_depth_m > v.triangulation.min_depth_m)) {
+    return fail("visual.min_depth_m", "need 0 < min_depth_m < max_depth_m");
+  }
+  const InitialStdOptions& s = o.initial_std;
+  for (double value : {s.attitude_rad, s.position_m, s.velocity_mps, s.gyro_bias_radps, s.accel_bias_mps2,
+                       s.static_velocity_mps}) {
+    if (!(value > 0.0)) return fail("initial_std", "every standard deviation must be > 0");
+  }
+  const FailureDetectionOptions& f = o.failure;
+  for (double value : {f.max_speed_mps, f.max_gyro_bias_radps, f.max_accel_bias_mps2, f.max_acceleration_mps2, f.max_imu_accel_mps2,
+                       f.max_imu_gyro_radps, f.max_position_jump_m, f.max_mean_chi2}) {
+    if (!(value > 0.0)) return fail("failure", "every limit must be > 0");
+  }
+  if (!(f.reinit_std_inflation >= 1.0)) return fail("failure.reinit_std_inflation", "must be >= 1");
+  if (f.max_starved_frames < 1) return fail("failure.max_starved_frames", "must be >= 1");
+  if (f.starvation_min_observed < 0 || f.starvation_min_tracks < 0) return fail("failure.starvation_min_observed", "must be >= 0");
+  if (!(o.static_init.window_s > 0.0)) return fail("static_init.window_s", "must be > 0");
+  return std::nullopt;
+}
+
+std::string toString(SlidingWindowMode mode) {
+  switch (mode) {
+    case SlidingWindowMode::kHybrid: return "hybrid";
+    case SlidingWindowMode::kClassical: return "classical";
+    case SlidingWindowMode::kFull: return "full";
+  }
+  return "?";
+}
+
+std::string toString(RobustLossKind kind) {
+  switch (kind) {
+    case RobustLossKind::kNone: return "none";
+    case RobustLossKind::kHuber: return "huber";
+    case RobustLossKind::kCauchy: return "cauchy";
+  }
+  return "?";
+}
+
+std::string toString(LinearSolverKind kind) {
+  switch (kind) {
+    case LinearSolverKind::kDenseSchur: return "dense_schur";
+    case LinearSolverKind::kSparseSchur: return "sparse_schur";
+    case LinearSolverKind::kDenseQr: return "dense_qr";
+    case LinearSolverKind::kSparseNormalCholesky: return "sparse_normal_cholesky";
+  }
+  return "?";
+}
+
+std::string toString(LearnedResidualOptions::Gate gate) {
+  return gate == LearnedResidualOptions::Gate::kVisual ? "visual" : "none";
+}
+
+}  // namespace ssf::optimizer

@@ -1,0 +1,43 @@
+#pragma once
+// The learned relative-pose front end behind the torch-free RelativePoseSource
+// interface (estimator/relative_pose_measurement.h; DESIGN §7): callers never see torch.
+//
+// Streaming: IMU samples are buffered; each frame pairs with the previous one and
+// the window (t_{k-1}, t_k] on the IMU clock (t_imu = t_cam + td). A missing image
+// is fed as zeros and a window without samples as zeros at the configured sample
+// count, each with its flag set (degraded_sequence.h), as in training. Variance is
+// exp(log-variance head) scaled back to physical units; selection rates are the mask
+// means over the visual and inertial halves of the fused feature.
+// Not thread-safe (one stream per object); torch's intra-op thread count is global.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "ssf/estimator/relative_pose_measurement.h"
+#include "ssf/learned/network_config.h"
+
+namespace ssf::learned {
+
+struct LearnedFrontendOptions {
+  int threads = 1;                    ///< torch intra-op threads (process-wide setting)
+  bool deterministic_masks = true;    ///< hard fusion: argmax at test time (false: Gumbel noise, random runs)
+  std::int64_t time_offset_ns = 0;    ///< td: t_imu = t_cam + td [ns]
+  std::uint64_t seed = 0;             ///< Gumbel noise seed when deterministic_masks is false
+};
+
+/// Loads and validates a model file; throws InputError for a missing, corrupted,
+/// truncated or mismatched file.
+std::unique_ptr<RelativePoseSource> loadLearnedFrontend(const std::filesystem::path& model_file,
+                                                        const LearnedFrontendOptions& options = {});
+
+struct ModelInfo {
+  std::int64_t format_version = 0;
+  LearnedConfig config;            ///< network and the training settings it was trained with
+  std::int64_t parameter_count = 0;
+};
+
+/// Reads and validates a model file without running it. Throws InputError like loadLearnedFrontend.
+ModelInfo describeModel(const std::filesystem::path& model_file);
+
+}  // namespace ssf::learned

@@ -1,0 +1,59 @@
+#pragma once
+// Internal to the comparison report: runs grouped into cells (dataset, condition,
+// estimator), and the builders of its tables and figures.
+#include <cstddef>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "ssf/report/comparison.h"
+#include "ssf/report/document.h"
+
+namespace ssf::report::comparison {
+
+/// The runs (one per seed) of one dataset x condition x estimator.
+struct CellRuns {
+  std::vector<const ComparisonRun*> runs;
+  std::size_t ok() const;
+  /// Mean of `field` over the successful runs (NaN when none or when any is NaN).
+  double mean(double ComparisonRun::*field) const;
+  /// The first successful run (figures are drawn from it), nullptr when none.
+  const ComparisonRun* firstOk() const;
+  /// Distinct failure reasons, joined with "; ".
+  std::string reasons() const;
+};
+
+class Cells {
+ public:
+  explicit Cells(const ComparisonInput& input);
+  /// nullptr when the grid has no such cell (condition not run on that dataset).
+  const CellRuns* find(std::size_t dataset, std::size_t condition, std::size_t estimator) const;
+  /// Conditions run on `dataset`, in experiment order.
+  std::vector<std::size_t> conditionsOf(std::size_t dataset) const;
+
+ private:
+  std::map<std::tuple<std::size_t, std::size_t, std::size_t>, CellRuns> cells_;
+};
+
+/// A number cell, "Fail" when no seed succeeded, "(k/n Fail)" appended when some did not.
+Cell valueCell(const CellRuns* cell, double ComparisonRun::*field, int precision);
+/// "t / r" of the paper metric in one cell.
+Cell paperCell(const CellRuns* cell);
+
+/// Index of the condition named `name`, or npos.
+std::size_t conditionIndex(const ComparisonInput& input, const std::string& name);
+
+std::vector<Table> perKindTables(const ComparisonInput& input, const Cells& cells);       // Table 1
+std::vector<Table> perProfileTables(const ComparisonInput& input, const Cells& cells);    // Tables 2-4
+Table familyTable(const ComparisonInput& input, const Cells& cells);                      // Table 5
+Table failuresTable(const ComparisonInput& input);
+Table robustnessTable(const ComparisonInput& input, const Cells& cells, std::size_t condition);
+std::vector<Table> perLabelTables(const ComparisonInput& input, const Cells& cells, std::size_t condition);
+
+std::vector<Figure> trajectoryFigures(const ComparisonInput& input, const Cells& cells);  // Fig. 3
+std::vector<Figure> errorOverDistanceFigures(const ComparisonInput& input, const Cells& cells);
+std::vector<Figure> selectionByLabelFigures(const ComparisonInput& input, const Cells& cells);  // Fig. 4
+std::vector<Figure> selectionBySpeedFigures(const ComparisonInput& input, const Cells& cells);  // Fig. 5
+
+}  // namespace ssf::report::comparison

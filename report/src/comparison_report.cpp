@@ -1,0 +1,169 @@
+// Assembles the comparison report (see comparison_report.h).
+#include "ssf/report/comparison_report.h"
+
+#include <cmath>
+
+#include "comparison_parts.h"
+
+namespace ssf::report {
+namespace {
+
+using comparison::Cells;
+
+nlohmann::json number(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); }
+
+nlohmann::json dataOf(const ComparisonInput& input) {
+  nlohmann::json j;
+  j["title"] = input.title;
+  for (const ComparisonDataset& d : input.datasets) {
+    j["datasets"].push_back({{"name", d.name}, {"profile", d.profile}, {"description", d.description}});
+  }
+  for (const ComparisonCondition& c : input.conditions) {
+    j["conditions"].push_back({{"name", c.name}, {"description", c.description}, {"clean", c.clean},
+                               {"single_kind", c.single_kind}});
+  }
+  for (const ComparisonEstimator& e : input.estimators) {
+    j["estimators"].push_back({{"label", e.label}, {"family", e.family}});
+  }
+  j["skipped_estimators"] = nlohmann::json::array();
+  for (const auto& [name, why] : input.skipped_estimators) j["skipped_estimators"].push_back({{"name", name}, {"reason", why}});
+  j["skipped_datasets"] = nlohmann::json::array();
+  for (const auto& [name, why] : input.skipped_datasets) j["skipped_datasets"].push_back({{"name", name}, {"reason", why}});
+  j["runs"] = nlohmann::json::array();
+  for (const ComparisonRun& r : input.runs) {
+    nlohmann::json run = {{"dataset", input.datasets[r.dataset].name},
+                          {"condition", input.conditions[r.condition].name},
+                          {"estimator", input.estimators[r.estimator].label},
+                          {"seed", r.seed},
+                          {"status", r.ok ? "ok" : "Fail"},
+                          {"reason", r.reason},
+                          {"resets", r.resets}};
+    if (r.ok) {
+      run["paper_t_mae_m"] = number(r.t_mae_m);
+      run["paper_r_mae_deg"] = number(r.r_mae_deg);
+      run["ate_rmse_m"] = number(r.ate_rmse_m);
+      run["kitti_t_rel_percent"] = number(r.t_rel_percent);
+      run["kitti_r_rel_deg_per_100m"] = number(r.r_rel_deg_per_100m);
+      run["pose_coverage"] = number(r.pose_coverage);
+      run["path_length_m"] = number(r.path_length_m);
+      for (const auto& [group, tr] : r.by_label) {
+        run["by_label"][group] = {{"t_mae_m", number(tr.first)}, {"r_mae_deg", number(tr.second)}};
+      }
+    }
+    j["runs"].push_back(std::move(run));
+  }
+  return j;
+}
+
+Section overview(const ComparisonInput& input) {
+  Section s;
+  s.heading = "Datasets, conditions and estimators";
+  Table datasets;
+  datasets.id = "datasets";
+  datasets.title = "Datasets";
+  datasets.columns = {"name", "profile", "description"};
+  for (const ComparisonDataset& d : input.datasets) datasets.rows.push_back({d.name, d.profile, d.description});
+  Table conditions;
+  conditions.id = "conditions";
+  conditions.title = "Conditions";
+  conditions.columns = {"name", "description"};
+  for (const ComparisonCondition& c : input.conditions) conditions.rows.push_back({c.name, c.description});
+  Table estimators;
+  estimators.id = "estimators";
+  estimators.title = "Estimators";
+  estimators.columns = {"estimator", "family"};
+  for (const ComparisonEstimator& e : input.estimators) estimators.rows.push_back({e.label, e.family});
+  s.tables = {datasets, conditions, estimators};
+  if (!input.skipped_estimators.empty()) {
+    std::string text = "Listed in the experiment but not run:";
+    for (const auto& [name, why] : input.skipped_estimators) text += " " + name + " (" + why + ");";
+    text.back() = '.';
+    s.paragraphs.push_back(text);
+  }
+  for (const auto& [name, why] : input.skipped_datasets) s.paragraphs.push_back("Dataset " + name + " skipped: " + why + ".");
+  return s;
+}
+
+Section failures(const ComparisonInput& input, const Cells& cells) {
+  Section s;
+  s.heading = "Failures";
+  std::size_t failed = 0;
+  for (const ComparisonRun& r : input.runs) failed += r.ok ? 0 : 1;
+  s.paragraphs.push_back(std::to_string(failed) + " of " + std::to_string(input.runs.size()) + " runs failed.");
+  const std::size_t all = comparison::conditionIndex(input, "all");
+  if (all < input.conditions.size()) {
+    std::string text;
+    for (std::size_t e = 0; e < input.estimators.size(); ++e) {
+      for (std::size_t d = 0; d < input.datasets.size(); ++d) {
+        const comparison::CellRuns* cell = cells.find(d, all, e);
+        if (cell == nullptr || cell->ok() == cell->runs.size()) continue;
+        text += " " + input.estimators[e].label + " on " + input.datasets[d].name + " (" + cell->reasons() + ");";
+      }
+    }
+    s.paragraphs.push_back(text.empty() ? "Under all, every estimator finished on every dataset."
+                                        : "Under all, failed:" + text.substr(0, text.size() - 1) + ".");
+    s.tables.push_back(comparison::robustnessTable(input, cells, all));
+  }
+  if (failed > 0) s.tables.push_back(comparison::failuresTable(input));
+  return s;
+}
+
+}  // namespace
+
+Document buildComparisonReport(const ComparisonInput& input) {
+  const Cells cells(input);
+  Document doc;
+  doc.title = input.title;
+  doc.paragraphs = input.notes;
+  doc.sections.push_back(overview(input));
+
+  Section table1;
+  table1.heading = "Table 1 — each degradation alone (car profile)";
+  table1.tables = comparison::perKindTables(input, cells);
+  if (table1.tables.empty()) table1.paragraphs.push_back("No single-kind condition was run on a car-profile dataset.");
+  doc.sections.push_back(std::move(table1));
+
+  Section table2;
+  table2.heading = "Tables 2–4 — normal, vision and all, per profile";
+  table2.tables = comparison::perProfileTables(input, cells);
+  doc.sections.push_back(std::move(table2));
+
+  Section table5;
+  table5.heading = "Table 5 — classical vs learned";
+  table5.tables = {comparison::familyTable(input, cells)};
+  doc.sections.push_back(std::move(table5));
+
+  doc.sections.push_back(failures(input, cells));
+
+  const std::size_t all = comparison::conditionIndex(input, "all");
+  if (all < input.conditions.size()) {
+    Section split;
+    split.heading = "Per degradation under all";
+    split.tables = comparison::perLabelTables(input, cells, all);
+    if (!split.tables.empty()) doc.sections.push_back(std::move(split));
+  }
+
+  Section trajectories;
+  trajectories.heading = "Fig. 3 — trajectories per condition";
+  trajectories.figures = comparison::trajectoryFigures(input, cells);
+  doc.sections.push_back(std::move(trajectories));
+
+  Section distance;
+  distance.heading = "Error over distance";
+  distance.figures = comparison::errorOverDistanceFigures(input, cells);
+  doc.sections.push_back(std::move(distance));
+
+  Section masks;
+  masks.heading = "Fig. 4 and Fig. 5 — fusion masks";
+  masks.figures = comparison::selectionByLabelFigures(input, cells);
+  for (Figure& f : comparison::selectionBySpeedFigures(input, cells)) masks.figures.push_back(std::move(f));
+  if (masks.figures.empty()) {
+    masks.paragraphs.push_back("No estimator in this comparison wrote per-frame learned measurements, so there are "
+                               "no selection rates to show (learned and hybrid estimators write them).");
+  }
+  doc.sections.push_back(std::move(masks));
+  doc.data = dataOf(input);
+  return doc;
+}
+
+}  // namespace ssf::report

@@ -1,0 +1,163 @@
+// The sliding-window estimator end to end on the feature-level simulation
+// (feature_simulation.h) through the runner, started from ground truth:
+//  - optimizer-classical (IMU + inverse-depth reprojection of the simulated tracks)
+//    follows the truth within a drift bound;
+//  - hybrid (IMU + learned relative poses) with a source replaying the true relative
+//    poses plus seeded noise of known variance beats the same window on the IMU alone;
+//  - the YAML form: the shipped file holds the defaults, bad values name their line;
+//  - the learned weighting formula by hand.
+// Missing inputs and divergence: sliding_window_robustness_test.cpp.
+#include <cmath>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "sliding_window_sim_run.h"
+#include "ssf/estimator/input_error.h"
+#include "ssf/estimator/optimizer/learned_residual_weighting.h"
+#include "ssf/estimator/optimizer/sliding_window_config.h"
+
+namespace ssf::optimizer {
+namespace {
+
+using test::FeatureSimOptions;
+using test::FeatureSimulation;
+using test::TrajectoryErrors;
+
+FeatureSimOptions simOptions(std::uint64_t seed, double duration_s) {
+  FeatureSimOptions options;
+  options.duration_s = duration_s;
+  options.seed = seed;
+  return options;
+}
+
+RunResult runOnSimulation(const FeatureSimulation& sim, SlidingWindowEstimator& estimator) {
+  const RunnerInput input = test::simulationRunnerInput(sim);
+  RunnerOptions runner_options;
+  runner_options.initialize_from_ground_truth = true;
+  return runEstimator(estimator, input, runner_options);
+}
+
+// A learned measurement noise of 1 cm and 0.3 deg per frame pair (20 Hz).
+Vector6d replayVariance() {
+  Vector6d variance;
+  variance << Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(std::pow(0.3 * M_PI / 180.0, 2));
+  return variance;
+}
+
+TEST(SlidingWindowEstimator, ClassicalTracksGroundTruth) {
+  const FeatureSimulation sim(simOptions(21, 20.0));
+  SlidingWindowEstimator estimator(test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kClassical), nullptr,
+                                   test::simulatedFrontend(sim));
+  const RunResult result = runOnSimulation(sim, estimator);
+  EXPECT_EQ(estimator.name(), "optimizer-classical");
+  EXPECT_TRUE(result.diagnostics.initialized_from_ground_truth);
+  EXPECT_TRUE(result.diagnostics.failures.empty());
+  EXPECT_EQ(result.trajectory.size(), sim.frames().size());
+  EXPECT_EQ(estimator.windowFrames(), 10u);
+  EXPECT_GT(result.diagnostics.counters.at("mean_features_in_window"), 50.0);
+  EXPECT_GT(result.diagnostics.counters.at("marginalizations"), 300.0);
+  const TrajectoryErrors e = test::trajectoryErrors(sim, result.trajectory);
+  const double distance = FeatureSimulation::distance(0.0, 20.0);
+  ASSERT_TRUE(e.finite);
+  std::cout << "classical: rmse " << e.position_rmse_m << " m, final " << e.final_position_error_m << " m over "
+            << distance << " m, rotation rmse " << e.rotation_rmse_rad << " rad\n";
+  // The MSCKF's bound on the same simulation (msckf_simulation_test): 1 % of the distance.
+  EXPECT_LT(e.final_position_error_m, 0.01 * distance);
+  EXPECT_LT(e.position_rmse_m, 0.01 * distance);
+  EXPECT_LT(e.rotation_rmse_rad, 0.01);
+}
+
+TEST(SlidingWindowEstimator, HybridWithNoisyLearnedPosesBeatsImuAlone) {
+  const FeatureSimulation sim(simOptions(22, 20.0));
+  const SlidingWindowOptions options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kHybrid);
+  auto source = std::make_shared<test::GroundTruthReplaySource>(sim, replayVariance(), 7);
+  SlidingWindowEstimator hybrid(options, source);
+  SlidingWindowEstimator imu_only(options);
+  const RunResult with_learned = runOnSimulation(sim, hybrid);
+  const RunResult without = runOnSimulation(sim, imu_only);
+  EXPECT_EQ(hybrid.name(), "hybrid");
+  EXPECT_TRUE(with_learned.diagnostics.failures.empty());
+  EXPECT_GT(with_learned.diagnostics.counters.at("learned_factors"), 0.0);
+  EXPECT_EQ(without.diagnostics.counters.at("learned_factors"), 0.0);
+  const TrajectoryErrors e_hybrid = test::trajectoryErrors(sim, with_learned.trajectory);
+  const TrajectoryErrors e_imu = test::trajectoryErrors(sim, without.trajectory);
+  ASSERT_TRUE(e_hybrid.finite);
+  ASSERT_TRUE(e_imu.finite);
+  std::cout << "hybrid rmse " << e_hybrid.position_rmse_m << " m, IMU alone " << e_imu.position_rmse_m << " m\n";
+  EXPECT_LT(e_hybrid.position_rmse_m, 0.5 * e_imu.position_rmse_m);
+  // Integrating the noisy relative poses alone drifts like a random walk: 1 cm x sqrt(400) = 0.2 m
+  // in translation plus the heading walk; the fused estimate must do at least that well.
+  EXPECT_LT(e_hybrid.position_rmse_m, 0.3);
+}
+
+TEST(SlidingWindowConfig, ShippedFileHoldsTheDefaults) {
+  const SlidingWindowOptions parsed =
+      loadSlidingWindowOptions(std::string(SSF_SOURCE_DIR) + "/config/estimators/sliding_window.yaml");
+  EXPECT_EQ(toYaml(parsed), toYaml(SlidingWindowOptions{}));
+  // Round trip of a changed configuration.
+  SlidingWindowOptions changed;
+  changed.mode = SlidingWindowMode::kFull;
+  changed.window_size = 20;
+  changed.solver.linear_solver = LinearSolverKind::kSparseSchur;
+  changed.learned.gate = LearnedResidualOptions::Gate::kVisual;
+  changed.visual.loss.kind = RobustLossKind::kCauchy;
+  changed.learned.imu_missing_variance_scale = 9.0;
+  EXPECT_EQ(toYaml(parseSlidingWindowOptions(toYaml(changed), "round-trip")), toYaml(changed));
+}
+
+TEST(SlidingWindowConfig, BadValuesNameFileLineAndKey) {
+  try {
+    parseSlidingWindowOptions("msckf:\n  max_clones: 11\nsliding_window:\n  window_size: 10\n  solver:\n    max_iterations: 0\n", "bad.yaml");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "bad.yaml");
+    EXPECT_EQ(e.line(), 6);
+    EXPECT_EQ(e.field(), "solver.max_iterations");
+  }
+  try {
+    parseSlidingWindowOptions("sliding_window:\n  learned:\n    loss: tukey\n", "bad.yaml");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.field(), "learned.loss");
+  }
+  EXPECT_THROW(parseSlidingWindowOptions("sliding_window:\n  windowsize: 10\n", "bad.yaml"), InputError);
+  EXPECT_THROW(parseSlidingWindowOptions("sliding_window:\n  window_size: ten\n", "bad.yaml"), InputError);
+  EXPECT_THROW(loadSlidingWindowOptions("/nonexistent/sliding_window.yaml"), InputError);
+  // Constructing the estimator with options out of range is a programmer error.
+  SlidingWindowOptions bad;
+  bad.window_size = 1;
+  EXPECT_THROW(SlidingWindowEstimator{bad}, std::invalid_argument);
+}
+
+// The learned weighting formula of LearnedResidualOptions, by hand.
+TEST(LearnedResidualWeighting, VarianceScalesAndFusionGate) {
+  LearnedResidualOptions options;
+  RelativePoseMeasurement m;
+  m.variance << 4e-4, 4e-4, 4e-4, 1e-6, 1e-6, 1e-6;
+  m.has_predicted_variance = true;
+  EXPECT_TRUE(effectiveLearnedVariance(m, options).isApprox(m.variance));
+  m.imu_missing = true;
+  EXPECT_TRUE(effectiveLearnedVariance(m, options).isApprox(4.0 * m.variance));
+  m.image_missing = true;
+  EXPECT_TRUE(effectiveLearnedVariance(m, options).isApprox(400.0 * m.variance));
+  m.imu_missing = m.image_missing = false;
+  options.gate = LearnedResidualOptions::Gate::kVisual;
+  options.gate_min_weight = 0.2;
+  options.gate_exponent = 2.0;
+  m.visual_selection = 0.5;   // w = 0.2 + 0.8 * 0.25 = 0.4
+  EXPECT_NEAR(learnedFusionWeight(m, options), 0.4, 1e-12);
+  EXPECT_TRUE(effectiveLearnedVariance(m, options).isApprox(m.variance / 0.4));
+  m.visual_selection = 0.0;
+  EXPECT_NEAR(learnedFusionWeight(m, options), 0.2, 1e-12);
+  m.has_predicted_variance = false;   // the configured variance, floored
+  options.gate = LearnedResidualOptions::Gate::kNone;
+  options.configured_rotation_variance = 1e-12;
+  const Vector6d v = effectiveLearnedVariance(m, options);
+  EXPECT_DOUBLE_EQ(v(0), options.configured_translation_variance);
+  EXPECT_DOUBLE_EQ(v(5), options.min_rotation_variance);
+}
+
+}  // namespace
+}  // namespace ssf::optimizer

@@ -1,0 +1,55 @@
+# `ssf simulate --trajectory` as a process (cmake -P): a EuRoC flight keeps its real IMU and
+# ground truth byte for byte; a KITTI drive writes an ASL folder; bad combinations fail.
+# -DSSF=<ssf binary> -DDATA=<shared data dir> -DWORK=<scratch dir>. Without the data it prints
+# "real data not found" (ctest reports a skip) and stops.
+set(flight "${DATA}/euroc/V1_02_medium_imu_gt")
+set(kitti "${DATA}/kitti_odometry_poses")
+if(NOT EXISTS "${flight}/mav0/imu0/data.csv" OR NOT EXISTS "${kitti}/05.txt")
+  message("real data not found under ${DATA}: skipped")
+  return()
+endif()
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+
+function(run_ok)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+endfunction()
+function(run_fails)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "should have failed: ${ARGN}")
+  endif()
+endfunction()
+
+run_ok("${SSF}" simulate --trajectory "${flight}" --max-frames 2 --resolution 94x60 --out "${WORK}/euroc")
+foreach(file imu0/data.csv imu0/sensor.yaml state_groundtruth_estimate0/data.csv)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${flight}/mav0/${file}" "${WORK}/euroc/mav0/${file}"
+                  RESULT_VARIABLE same)
+  if(NOT same EQUAL 0)
+    message(FATAL_ERROR "${file} is not the input byte for byte")
+  endif()
+endforeach()
+file(GLOB pngs "${WORK}/euroc/mav0/cam0/data/*.png")
+list(LENGTH pngs count)
+if(NOT count EQUAL 2)
+  message(FATAL_ERROR "expected 2 images, found ${count}")
+endif()
+
+run_ok("${SSF}" simulate --trajectory "${kitti}/05.txt" --times "${kitti}/times_05.txt" --max-frames 3
+       --resolution 124x38 --out "${WORK}/kitti")
+file(GLOB pngs "${WORK}/kitti/mav0/cam0/data/*.png")
+list(LENGTH pngs count)
+if(NOT count EQUAL 3)
+  message(FATAL_ERROR "expected 3 images, found ${count}")
+endif()
+if(NOT EXISTS "${WORK}/kitti/mav0/imu0/data.csv" OR NOT EXISTS "${WORK}/kitti/mav0/state_groundtruth_estimate0/data.csv")
+  message(FATAL_ERROR "KITTI drive: imu0 or ground truth missing")
+endif()
+
+run_fails("${SSF}" simulate --trajectory "${kitti}/05.txt" --out "${WORK}/no_times")
+run_fails("${SSF}" simulate --trajectory "${flight}" --profile mav --out "${WORK}/both")
+run_fails("${SSF}" simulate --out "${WORK}/neither")
+file(REMOVE_RECURSE "${WORK}")

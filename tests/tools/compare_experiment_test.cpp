@@ -1,0 +1,151 @@
+// Experiment YAML of `ssf compare` (tools/ssf/compare_experiment.h): the shipped
+// experiments parse, conditions become the right degradation configs, unregistered
+// estimators are skipped or kept as Fail rows, and errors name file, line and key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "compare_experiment.h"
+#include "compare_hash.h"
+#include "ssf/estimator/input_error.h"
+
+namespace ssf::cli {
+namespace {
+
+const std::vector<std::string> kRegistered = {"msckf", "imu-dead-reckoning"};
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Experiment parse(const std::string& text) { return parseExperiment(text, "test.yaml", "/base", kRegistered); }
+
+/// The InputError a text raises (fails the test when none).
+InputError errorOf(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError for:\n" << text;
+  return InputError("", 0, "", "");
+}
+
+const char* kMinimal =
+    "datasets:\n"
+    "  - {name: car, profile: car}\n"
+    "estimators: [msckf]\n";
+
+TEST(CompareExperiment, ShippedDefaultIsEmbeddedAndParses) {
+  const std::string file = readFile(std::string(SSF_SOURCE_DIR) + "/config/experiments/default.yaml");
+  ASSERT_FALSE(file.empty());
+  const Experiment x = parseExperiment(file, "default.yaml", SSF_SOURCE_DIR, kRegistered);
+  EXPECT_EQ(x.name, "default");
+  ASSERT_EQ(x.datasets.size(), 5u);
+  EXPECT_EQ(x.datasets[0].profile, "car");
+  EXPECT_EQ(x.datasets[1].profile, "mav");
+  EXPECT_EQ(x.datasets[2].profile, "handheld");
+  ASSERT_EQ(x.conditions.size(), 10u);  // normal, vision, all + the seven kinds alone
+  EXPECT_FALSE(x.conditions[0].degradation.has_value());
+  EXPECT_EQ(x.datasets[3].kind, DatasetSpec::Kind::kRealMotion);
+  EXPECT_EQ(x.datasets[3].max_frames, 200u);
+  EXPECT_TRUE(x.datasets[4].optional);
+  for (std::size_t c = 3; c < 10; ++c) EXPECT_EQ(x.conditions[c].datasets, std::vector<std::string>{"car"});
+  // Only the registered names run; every other listed name is a skipped note.
+  ASSERT_EQ(x.estimators.size(), 2u);
+  EXPECT_EQ(x.estimators[0].request.name, "msckf");
+  EXPECT_EQ(x.skipped_estimators.size(), 10u);
+  EXPECT_EQ(x.evaluation.alignment, evaluation::AlignmentMethod::kPosYaw);
+}
+
+TEST(CompareExperiment, QuickExperimentKeepsUnregisteredAsFail) {
+  const std::string file = readFile(std::string(SSF_SOURCE_DIR) + "/config/experiments/quick.yaml");
+  const Experiment x = parseExperiment(file, "quick.yaml", SSF_SOURCE_DIR, kRegistered);
+  ASSERT_EQ(x.estimators.size(), 3u);
+  EXPECT_TRUE(x.estimators[0].unavailable.empty());
+  EXPECT_NE(x.estimators[2].unavailable.find("not registered"), std::string::npos);
+  EXPECT_TRUE(x.skipped_estimators.empty());
+  EXPECT_EQ(x.seeds, (std::vector<std::uint64_t>{1, 2}));
+}
+
+TEST(CompareExperiment, ConditionsBuildTheirDegradations) {
+  const Experiment x = parse(std::string(kMinimal) +
+                             "single_kind_probability: 0.3\n"
+                             "conditions: [normal, vision, all, missing_imu, {name: occl, kind: occlusion, probability: 0.5}]\n");
+  ASSERT_EQ(x.conditions.size(), 5u);
+  EXPECT_FALSE(x.conditions[0].degradation);
+  // vision preset: the three image kinds at 10 %, nothing else.
+  const DegradationConfig& vision = *x.conditions[1].degradation;
+  EXPECT_DOUBLE_EQ(vision.occlusion.event.probability, 0.1);
+  EXPECT_DOUBLE_EQ(vision.missing_image.event.probability, 0.1);
+  EXPECT_DOUBLE_EQ(vision.missing_imu.event.probability, 0.0);
+  EXPECT_DOUBLE_EQ(x.conditions[2].degradation->temporal_misalignment.event.probability, 0.05);
+  // A kind alone at the experiment's single-kind rate, every other kind off.
+  const DegradationConfig& imu = *x.conditions[3].degradation;
+  EXPECT_DOUBLE_EQ(imu.missing_imu.event.probability, 0.3);
+  EXPECT_DOUBLE_EQ(imu.occlusion.event.probability, 0.0);
+  EXPECT_DOUBLE_EQ(imu.imu_noise_bias.event.probability, 0.0);
+  EXPECT_DOUBLE_EQ(x.conditions[4].degradation->occlusion.event.probability, 0.5);
+  EXPECT_EQ(x.conditions[4].name, "occl");
+}
+
+TEST(CompareExperiment, RelativePathsStartAtTheFilesFolder) {
+  const Experiment x = parse(
+      "datasets:\n  - {name: real, kind: folder, path: data/V1, optional: true, profile: mav}\nestimators: [msckf]\n");
+  EXPECT_EQ(x.datasets[0].path, std::filesystem::path("/base/data/V1"));
+  EXPECT_TRUE(x.datasets[0].optional);
+}
+
+TEST(CompareExperiment, ErrorsNameLineAndKey) {
+  InputError e = errorOf(std::string(kMinimal) + "conditions:\n  - normal\n  - foggy\n");
+  EXPECT_EQ(e.file(), "test.yaml");
+  EXPECT_EQ(e.line(), 6);
+  EXPECT_EQ(e.field(), "conditions[1]");
+  EXPECT_NE(e.problem().find("foggy"), std::string::npos);
+
+  e = errorOf("datasets:\n  - {name: car, profile: boat}\nestimators: [msckf]\n");
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_EQ(e.field(), "datasets[0].profile");
+
+  e = errorOf(std::string(kMinimal) + "seeds: [1, -2]\n");
+  EXPECT_EQ(e.line(), 4);
+  EXPECT_EQ(e.field(), "seeds");
+
+  e = errorOf(std::string(kMinimal) + "metrics: {alignment: rigid}\n");
+  EXPECT_EQ(e.field(), "metrics.alignment");
+
+  e = errorOf(std::string(kMinimal) + "estimator: [msckf]\n");  // typo of a top-level key
+  EXPECT_EQ(e.line(), 4);
+  EXPECT_EQ(e.field(), "estimator");
+
+  e = errorOf("datasets:\n  - {name: car, profile: car}\nestimators: [neural-soft]\n");
+  EXPECT_EQ(e.field(), "estimators");  // nothing left to run
+
+  e = errorOf(std::string(kMinimal) + "conditions: [normal, {name: x, kind: occlusion, probability: 1.5}]\n");
+  EXPECT_EQ(e.field(), "conditions[1].probability");
+
+  e = errorOf("datasets: [\n");
+  EXPECT_GT(e.line(), 0);
+}
+
+TEST(CompareExperiment, DuplicateNamesAreRejected) {
+  const InputError e = errorOf("datasets:\n  - {name: a, profile: car}\n  - {name: a, profile: mav}\nestimators: [msckf]\n");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_NE(e.problem().find("duplicate"), std::string::npos);
+}
+
+TEST(CompareHash, StableAndSensitiveToBoundaries) {
+  // FNV-1a 64 of the length-prefixed pieces; fixed value so a change in the hash (which
+  // would silently invalidate every cache) is noticed.
+  EXPECT_EQ(StableHash().add("ab").add("c").hex(), StableHash().add("ab").add("c").hex());
+  EXPECT_NE(StableHash().add("ab").add("c").hex(), StableHash().add("a").add("bc").hex());
+  EXPECT_EQ(StableHash().hex(), "cbf29ce484222325");  // the FNV-1a 64 offset basis
+  EXPECT_EQ(StableHash().hex().size(), 16u);
+}
+
+}  // namespace
+}  // namespace ssf::cli

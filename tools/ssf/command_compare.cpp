@@ -1,0 +1,294 @@
+// `ssf compare [EXPERIMENT] --out DIR [--jobs N] [--fresh] [--no-plots]`: runs every
+// estimator of an experiment on every dataset and condition (config/experiments/;
+// the embedded default.yaml when no file is given) in parallel, and writes the
+// paper-style report. Layout of DIR:
+//   report.md, report.html (self-contained), report.json, tables/, figures/
+//   timings.json       wall times per run and phase (kept out of the report, which is
+//                      identical when the experiment is rerun)
+//   experiment.yaml    the experiment text that was run
+//   datasets/          simulated sequences, rendered once per spec
+//   runs/<key>/        one folder per run (compare_runs.h); reused when its inputs are unchanged
+// Failed runs do not stop the comparison: they are "Fail" cells with their reason.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "compare_datasets.h"
+#include "compare_experiment.h"
+#include "compare_parallel.h"
+#include "compare_runs.h"
+#include "compare_scoring.h"
+#include "estimator_factory.h"
+#include "progress.h"
+#include "ssf/datasets/atomic_output.h"
+#include "ssf/estimator/input_error.h"
+#include "ssf/report/comparison_report.h"
+#include "ssf/report/writer.h"
+
+namespace ssf::cli {
+namespace {
+
+struct CompareOptions {
+  std::string experiment;  ///< YAML file; empty = the embedded default
+  std::string out;         ///< output folder
+  std::size_t jobs = 0;    ///< parallel runs; 0 = hardware concurrency
+  bool fresh = false;      ///< ignore cached run results (datasets are still reused)
+  bool no_plots = false;   ///< skip gnuplot
+  bool print_default = false;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string fixed(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.*f", decimals, value);
+  return text;
+}
+
+/// Ground-truth path length over the camera frames' span (real-motion renders keep the
+/// whole flight's ground truth, but only the rendered frames are evaluated).
+double pathLength(const Sequence& sequence) {
+  const auto& frames = sequence.cameras.front().frames;
+  if (frames.empty()) return 0.0;
+  const TimestampNs td = sequence.cameras.front().calibration.time_offset_ns;
+  const TimestampNs first = frames.front().t_ns + td, last = frames.back().t_ns + td;
+  double length = 0.0;
+  for (std::size_t i = 1; i < sequence.ground_truth.size(); ++i) {
+    const GroundTruthState& a = sequence.ground_truth[i - 1];
+    const GroundTruthState& b = sequence.ground_truth[i];
+    if (a.t_ns >= first && b.t_ns <= last) length += (b.T_W_B.translation() - a.T_W_B.translation()).norm();
+  }
+  return length;
+}
+
+std::string describe(const DatasetSpec& spec, const PreparedDataset& prepared) {
+  std::string text = spec.kind == DatasetSpec::Kind::kSimulated
+                         ? "simulated " + spec.profile + ", seed " + std::to_string(spec.seed) + ", " +
+                               fixed(spec.duration_s, 1) + " s, " + std::to_string(spec.width) + "x" +
+                               std::to_string(spec.height)
+                         : spec.kind == DatasetSpec::Kind::kRealMotion
+                             ? "rendered along the real motion " + spec.trajectory.filename().string() +
+                                   (spec.max_frames ? " (first " + std::to_string(spec.max_frames) + " frames)" : "")
+                             : "folder " + spec.path.string();
+  if (prepared.sequence) {
+    text += ", " + std::to_string(prepared.sequence->cameras.front().frames.size()) + " frames, " +
+            fixed(pathLength(*prepared.sequence), 1) + " m path";
+  }
+  return text;
+}
+
+bool isSingleKind(const DegradationConfig& c) {
+  int kinds = 0;
+  for (double p : {c.occlusion.event.probability, c.blur_noise.event.probability, c.missing_image.event.probability,
+                   c.imu_noise_bias.event.probability, c.missing_imu.event.probability,
+                   c.spatial_misalignment.event.probability, c.temporal_misalignment.event.probability}) {
+    kinds += p > 0.0 ? 1 : 0;
+  }
+  return kinds == 1;
+}
+
+std::string runLabel(const Experiment& x, const RunSpec& run) {
+  return x.datasets[run.dataset].name + "/" + x.conditions[run.condition].name + "/" +
+         x.estimators[run.estimator].label + (run.degradation ? " seed " + std::to_string(run.seed) : "");
+}
+
+int runCompare(const CompareOptions& o) {
+  if (o.print_default) {
+    std::cout << embeddedDefaultExperimentYaml();
+    return 0;
+  }
+  if (o.out.empty()) throw InputError("command line", 0, "--out", "is required");
+  const auto start = std::chrono::steady_clock::now();
+  const Experiment experiment = o.experiment.empty()
+                                    ? parseExperiment(embeddedDefaultExperimentYaml(), "embedded default experiment",
+                                                      std::filesystem::current_path(), estimatorNames())
+                                    : loadExperiment(o.experiment, estimatorNames());
+  const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const std::filesystem::path out(o.out);
+  std::filesystem::create_directories(out);
+  writeFileAtomically(out / "experiment.yaml", [&](std::ostream& s) {
+    if (o.experiment.empty()) {
+      s << embeddedDefaultExperimentYaml();
+    } else {
+      s << std::ifstream(o.experiment).rdbuf();
+    }
+  });
+  std::cout << "ssf compare: experiment '" << experiment.name << "' (" << experiment.source << "), "
+            << experiment.datasets.size() << " datasets, " << experiment.conditions.size() << " conditions, "
+            << experiment.estimators.size() << " estimators, " << experiment.seeds.size() << " seeds, " << jobs
+            << " jobs\n";
+  for (const SkippedEstimator& s : experiment.skipped_estimators) {
+    std::cout << "  skipping estimator " << s.name << ": " << s.reason << "\n";
+  }
+
+  // 1. Datasets: render what is not cached, read everything once.
+  const auto datasets_start = std::chrono::steady_clock::now();
+  std::vector<PreparedDataset> datasets(experiment.datasets.size());
+  {
+    std::mutex mutex;
+    parallelFor(datasets.size(), jobs, [&](std::size_t i) {
+      ProgressPrinter progress("render " + experiment.datasets[i].name);
+      datasets[i] = prepareDataset(experiment.datasets[i], out / "datasets", [&](std::size_t done, std::size_t total) {
+        std::lock_guard<std::mutex> lock(mutex);
+        progress.update(done, total);
+      });
+      std::lock_guard<std::mutex> lock(mutex);
+      const PreparedDataset& p = datasets[i];
+      std::cout << "  dataset " << experiment.datasets[i].name << ": "
+                << (p.sequence ? (p.generated ? "rendered " : "cached ") + p.folder.string() : "skipped, " + p.skipped_reason)
+                << "\n";
+    });
+  }
+  const double datasets_s = secondsSince(datasets_start);
+  std::vector<Trajectory> ground_truth(datasets.size());
+  for (std::size_t i = 0; i < datasets.size(); ++i) {
+    if (datasets[i].sequence) ground_truth[i] = groundTruthTrajectory(*datasets[i].sequence);
+  }
+
+  // 2. Runs: reuse cached results, run the rest in parallel with progress over frames.
+  const auto runs_start = std::chrono::steady_clock::now();
+  std::vector<RunSpec> runs = planRuns(experiment, datasets, out / "runs", buildIdentity());
+  std::vector<RunRecord> records(runs.size());
+  std::vector<std::size_t> pending;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    std::optional<RunRecord> cached = o.fresh ? std::nullopt : loadCachedRun(runs[i]);
+    if (cached) {
+      records[i] = std::move(*cached);
+    } else {
+      pending.push_back(i);
+    }
+  }
+  std::cout << "ssf compare: " << runs.size() << " runs, " << runs.size() - pending.size() << " cached, "
+            << pending.size() << " to run\n";
+  {
+    std::size_t total_frames = 0;
+    for (std::size_t i : pending) total_frames += runs[i].frames;
+    std::mutex mutex;
+    std::size_t frames_done = 0;
+    std::size_t runs_done = 0;
+    ProgressPrinter progress("compare (frames)");
+    parallelFor(pending.size(), jobs, [&](std::size_t k) {
+      const RunSpec& run = runs[pending[k]];
+      std::size_t reported = 0;
+      RunRecord record = executeRun(run, experiment, datasets[run.dataset], [&](std::size_t done, std::size_t) {
+        std::lock_guard<std::mutex> lock(mutex);
+        frames_done += done - reported;
+        reported = done;
+        progress.update(frames_done, total_frames);
+      });
+      std::lock_guard<std::mutex> lock(mutex);
+      frames_done += run.frames - std::min(reported, run.frames);
+      ++runs_done;
+      std::cout << "  [" << runs_done << "/" << pending.size() << "] " << runLabel(experiment, run) << ": "
+                << (record.ok ? "ok" : "Fail (" + record.reason + ")") << ", " << fixed(record.wall_time_s, 1)
+                << " s\n";
+      progress.update(frames_done, total_frames);
+      records[pending[k]] = std::move(record);
+    });
+  }
+  const double runs_s = secondsSince(runs_start);
+
+  // 3. Scores (from the trajectory files, so cached and fresh runs agree to the digit).
+  const auto report_start = std::chrono::steady_clock::now();
+  report::ComparisonInput input;
+  input.title = "Side-by-side comparison: " + experiment.name;
+  if (!experiment.description.empty()) input.notes.push_back(experiment.description);
+  std::string seeds;
+  for (std::uint64_t s : experiment.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
+  input.notes.push_back("Experiment: " + experiment.source + ". Degradation seeds: " + seeds +
+                        " (clean runs do not depend on the seed and run once). Trajectory alignment for ATE: " +
+                        experiment.alignment_name + ".");
+  if (experiment.initialize_from_ground_truth) {
+    input.notes.push_back("Benchmarking mode: every estimator starts from the ground-truth state at the first frame "
+                          "(initialization is not part of this comparison).");
+  }
+  input.notes.push_back("Wall times are in timings.json, not in this report, so rerunning the experiment gives an "
+                        "identical report.");
+  for (std::size_t d = 0; d < experiment.datasets.size(); ++d) {
+    input.datasets.push_back({experiment.datasets[d].name, experiment.datasets[d].profile,
+                              describe(experiment.datasets[d], datasets[d])});
+    if (!datasets[d].sequence) input.skipped_datasets.emplace_back(experiment.datasets[d].name, datasets[d].skipped_reason);
+  }
+  for (const ConditionSpec& c : experiment.conditions) {
+    input.conditions.push_back({c.name, c.description, !c.degradation.has_value(),
+                                c.degradation.has_value() && isSingleKind(*c.degradation)});
+  }
+  for (const EstimatorSpec& e : experiment.estimators) {
+    input.estimators.push_back({e.label, report::estimatorFamily(e.request.name)});
+  }
+  for (const SkippedEstimator& s : experiment.skipped_estimators) input.skipped_estimators.emplace_back(s.name, s.reason);
+  input.runs.resize(runs.size());
+  parallelFor(runs.size(), jobs, [&](std::size_t i) {
+    const RunSpec& run = runs[i];
+    // Figures come from the first seed of each cell.
+    const bool first_seed = run.seed == experiment.seeds.front();
+    input.runs[i] = scoreRun(run, records[i], experiment, datasets[run.dataset], ground_truth[run.dataset], first_seed);
+  });
+
+  report::WriteOptions write_options;
+  write_options.render_plots = !o.no_plots;
+  const report::WrittenReport written = report::writeReport(report::buildComparisonReport(input), out, write_options);
+  for (const std::string& problem : written.plot_problems) std::cerr << "ssf compare: warning: " << problem << "\n";
+  const double report_s = secondsSince(report_start);
+
+  // 4. Timings, separate from the report.
+  std::size_t cached = 0, failed = 0;
+  nlohmann::json timings;
+  timings["jobs"] = jobs;
+  timings["wall_time_s"] = {{"total", secondsSince(start)}, {"datasets", datasets_s}, {"runs", runs_s}, {"report", report_s}};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    cached += records[i].cached ? 1 : 0;
+    failed += input.runs[i].ok ? 0 : 1;
+    const nlohmann::json& d = records[i].diagnostics;
+    timings["runs"].push_back({{"run", runLabel(experiment, runs[i])},
+                               {"key", runs[i].key},
+                               {"cached", records[i].cached},
+                               {"wall_time_s", records[i].wall_time_s},
+                               {"frames", runs[i].frames},
+                               {"frames_per_second", d.is_object() ? d.value("frames_per_second", 0.0) : 0.0},
+                               {"timings_ms", d.is_object() && d.contains("timings_ms") ? d["timings_ms"] : nlohmann::json()}});
+  }
+  timings["runs_total"] = runs.size();
+  timings["runs_cached"] = cached;
+  timings["runs_failed"] = failed;
+  writeFileAtomically(out / "timings.json", [&](std::ostream& s) { s << timings.dump(2) << "\n"; });
+
+  std::cout << "ssf compare: " << runs.size() << " runs (" << cached << " cached, " << failed << " Fail) in "
+            << fixed(secondsSince(start), 1) << " s\n"
+            << "report: " << written.html.string() << " (" << written.figures.size() << " figures; also "
+            << written.markdown.string() << ", " << written.json.string() << ")\n";
+  return 0;
+}
+
+}  // namespace
+
+Command registerCompare(CLI::App& app) {
+  auto options = std::make_shared<CompareOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "compare", "Run every estimator on every dataset and condition of an experiment; write the paper-style report");
+  sub->add_option("experiment", options->experiment,
+                  "Experiment YAML (config/experiments/); default: the embedded default.yaml")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--out,-o", options->out, "Output folder (report, cache of datasets and runs)");
+  sub->add_option("--jobs,-j", options->jobs, "Runs in parallel (default: the number of cores)");
+  sub->add_flag("--fresh", options->fresh, "Rerun every estimator even when a cached result matches");
+  sub->add_flag("--no-plots", options->no_plots, "Do not render figures with gnuplot");
+  sub->add_flag("--print-default", options->print_default, "Print the embedded default experiment and exit");
+  return {sub, [options] { return runCompare(*options); }};
+}
+
+}  // namespace ssf::cli

@@ -1,0 +1,56 @@
+#pragma once
+// The run pipeline `ssf run` and `ssf compare` share: a read dataset, optionally
+// degraded on the fly (no image copies), ground truth on the IMU clock for
+// ground-truth initialization, an estimator from the factory, the runner, and the
+// diagnostics JSON of the run. Nothing here prints except the estimator factory
+// when asked to (EstimatorRequest::verbose), so parallel callers stay quiet.
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "estimator_factory.h"
+#include "ssf/datasets/sequence.h"
+#include "ssf/degradations/degradation_config.h"
+#include "ssf/degradations/labels.h"
+#include "ssf/estimator/runner.h"
+
+namespace ssf::cli {
+
+struct PipelineRequest {
+  EstimatorRequest estimator;
+  std::optional<DegradationConfig> degradation;  ///< nullopt = the clean sequence
+  bool initialize_from_ground_truth = false;     ///< benchmarking shortcut (flagged in diagnostics)
+  /// Called after each frame (done, total); may be empty.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+struct PipelineResult {
+  RunResult run;
+  EstimatorBundle bundle;           ///< kept for add_diagnostics / measurement_rows after the run
+  std::vector<FrameLabel> labels;   ///< per clean cam0 frame; empty without degradation
+};
+
+/// Runner input straight from the clean sequence's camera 0.
+RunnerInput cleanRunnerInput(const Sequence& sequence);
+
+/// Checks the sequence (camera, IMU, ground truth when asked for), degrades it when
+/// requested, builds the estimator and runs it. Throws InputError for bad input and
+/// whatever the estimator throws.
+PipelineResult runPipeline(const Sequence& sequence, const PipelineRequest& request);
+
+/// What the diagnostics JSON says about the degradation, e.g. "preset all".
+struct DiagnosticsSources {
+  std::string dataset;             ///< path as given
+  std::string degradation_source;  ///< "preset all", a file name, ...; ignored without degradation
+};
+
+/// The diagnostics JSON `ssf run --diagnostics` writes (timings, failures, counters,
+/// estimator-specific fields).
+nlohmann::json runDiagnosticsJson(const PipelineRequest& request, const DiagnosticsSources& sources,
+                                  const Sequence& sequence, const PipelineResult& result);
+
+}  // namespace ssf::cli
