@@ -13,7 +13,7 @@ sliding_window:
   solver:
     linear_solver: dense_schur     # dense_schur | sparse_schur (SuiteSparse) | dense_qr | sparse_normal_cholesky
     max_iterations: 8              # Levenberg-Marquardt iterations per frame
-    max_solver_time_s: 0.05        # [s] wall-time budget per frame
+    max_solver_time_s: 1.0         # [s] wall-time cap per frame (safety only: a binding budget makes results load-dependent)
     num_threads: 1
   learned:                         # the learned relative-pose residual (hybrid, full)
     use_predicted_variance: true   # the network's variance head; else the configured ones

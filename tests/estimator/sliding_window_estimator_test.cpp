@@ -23,33 +23,14 @@ namespace {
 using test::FeatureSimOptions;
 using test::FeatureSimulation;
 using test::TrajectoryErrors;
-
-FeatureSimOptions simOptions(std::uint64_t seed, double duration_s) {
-  FeatureSimOptions options;
-  options.duration_s = duration_s;
-  options.seed = seed;
-  return options;
-}
-
-RunResult runOnSimulation(const FeatureSimulation& sim, SlidingWindowEstimator& estimator) {
-  const RunnerInput input = test::simulationRunnerInput(sim);
-  RunnerOptions runner_options;
-  runner_options.initialize_from_ground_truth = true;
-  return runEstimator(estimator, input, runner_options);
-}
-
-// A learned measurement noise of 1 cm and 0.3 deg per frame pair (20 Hz).
-Vector6d replayVariance() {
-  Vector6d variance;
-  variance << Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(std::pow(0.3 * M_PI / 180.0, 2));
-  return variance;
-}
+using test::simOptions;
+using test::replayVariance;
 
 TEST(SlidingWindowEstimator, ClassicalTracksGroundTruth) {
   const FeatureSimulation sim(simOptions(21, 20.0));
   SlidingWindowEstimator estimator(test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kClassical), nullptr,
                                    test::simulatedFrontend(sim));
-  const RunResult result = runOnSimulation(sim, estimator);
+  const RunResult result = test::runFromGroundTruth(sim, estimator);
   EXPECT_EQ(estimator.name(), "optimizer-classical");
   EXPECT_TRUE(result.diagnostics.initialized_from_ground_truth);
   EXPECT_TRUE(result.diagnostics.failures.empty());
@@ -74,8 +55,8 @@ TEST(SlidingWindowEstimator, HybridWithNoisyLearnedPosesBeatsImuAlone) {
   auto source = std::make_shared<test::GroundTruthReplaySource>(sim, replayVariance(), 7);
   SlidingWindowEstimator hybrid(options, source);
   SlidingWindowEstimator imu_only(options);
-  const RunResult with_learned = runOnSimulation(sim, hybrid);
-  const RunResult without = runOnSimulation(sim, imu_only);
+  const RunResult with_learned = test::runFromGroundTruth(sim, hybrid);
+  const RunResult without = test::runFromGroundTruth(sim, imu_only);
   EXPECT_EQ(hybrid.name(), "hybrid");
   EXPECT_TRUE(with_learned.diagnostics.failures.empty());
   EXPECT_GT(with_learned.diagnostics.counters.at("learned_factors"), 0.0);

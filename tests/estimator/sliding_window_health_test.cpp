@@ -24,13 +24,7 @@ namespace {
 using test::FeatureSimOptions;
 using test::FeatureSimulation;
 using test::TrajectoryErrors;
-
-FeatureSimOptions simOptions(std::uint64_t seed, double duration_s) {
-  FeatureSimOptions options;
-  options.duration_s = duration_s;
-  options.seed = seed;
-  return options;
-}
+using test::simOptions;
 
 RunResult run(const FeatureSimulation& sim, SlidingWindowEstimator& estimator, const SE3& start_error = SE3()) {
   RunnerInput input = test::simulationRunnerInput(sim);

@@ -17,27 +17,8 @@ namespace {
 using test::FeatureSimOptions;
 using test::FeatureSimulation;
 using test::TrajectoryErrors;
-
-FeatureSimOptions simOptions(std::uint64_t seed, double duration_s) {
-  FeatureSimOptions options;
-  options.duration_s = duration_s;
-  options.seed = seed;
-  return options;
-}
-
-RunResult runOnSimulation(const FeatureSimulation& sim, SlidingWindowEstimator& estimator) {
-  const RunnerInput input = test::simulationRunnerInput(sim);
-  RunnerOptions runner_options;
-  runner_options.initialize_from_ground_truth = true;
-  return runEstimator(estimator, input, runner_options);
-}
-
-// A learned measurement noise of 1 cm and 0.3 deg per frame pair (20 Hz).
-Vector6d replayVariance() {
-  Vector6d variance;
-  variance << Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(std::pow(0.3 * M_PI / 180.0, 2));
-  return variance;
-}
+using test::simOptions;
+using test::replayVariance;
 
 TEST(SlidingWindowEstimator, MissingFramesAndImuHoleFinishFinite) {
   FeatureSimOptions sim_options = simOptions(23, 15.0);
@@ -51,7 +32,7 @@ TEST(SlidingWindowEstimator, MissingFramesAndImuHoleFinishFinite) {
     auto source = std::make_shared<test::GroundTruthReplaySource>(sim, replayVariance(), 9);
     SlidingWindowEstimator estimator(test::slidingWindowSimulationOptions(sim, mode), source,
                                      test::simulatedFrontend(sim));
-    const RunResult result = runOnSimulation(sim, estimator);
+    const RunResult result = test::runFromGroundTruth(sim, estimator);
     const TrajectoryErrors e = test::trajectoryErrors(sim, result.trajectory);
     SCOPED_TRACE(toString(mode));
     ASSERT_TRUE(e.finite);
@@ -79,7 +60,7 @@ TEST(SlidingWindowEstimator, InjectedDivergenceIsReportedAndRecovered) {
   SlidingWindowOptions options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kClassical);
   options.failure.max_imu_accel_mps2 = 1e9;
   SlidingWindowEstimator estimator(options, nullptr, test::simulatedFrontend(sim));
-  const RunResult result = runOnSimulation(sim, estimator);
+  const RunResult result = test::runFromGroundTruth(sim, estimator);
   const TrajectoryErrors e = test::trajectoryErrors(sim, result.trajectory);
   ASSERT_TRUE(e.finite);
   ASSERT_GE(result.diagnostics.failures.size(), 1u);
@@ -97,7 +78,7 @@ TEST(SlidingWindowEstimator, InjectedDivergenceIsReportedAndRecovered) {
   SlidingWindowOptions guarded_options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kClassical);
   guarded_options.visual.chi2_gating = false;
   SlidingWindowEstimator guarded(guarded_options, nullptr, test::simulatedFrontend(sim));
-  const RunResult guarded_result = runOnSimulation(sim, guarded);
+  const RunResult guarded_result = test::runFromGroundTruth(sim, guarded);
   EXPECT_TRUE(guarded_result.diagnostics.failures.empty());
   EXPECT_EQ(guarded_result.diagnostics.counters.at("imu_samples_dropped"), 1.0);
   EXPECT_LT(test::trajectoryErrors(sim, guarded_result.trajectory).final_position_error_m,

@@ -136,4 +136,27 @@ inline TrajectoryErrors trajectoryErrors(const FeatureSimulation& sim, const Tra
   return e;
 }
 
+/// Feature-level simulation options with only seed and duration changed.
+inline FeatureSimOptions simOptions(std::uint64_t seed, double duration_s) {
+  FeatureSimOptions options;
+  options.duration_s = duration_s;
+  options.seed = seed;
+  return options;
+}
+
+/// Runs an estimator over a simulation, started from the true state.
+inline RunResult runFromGroundTruth(const FeatureSimulation& sim, Estimator& estimator) {
+  const RunnerInput input = simulationRunnerInput(sim);
+  RunnerOptions runner_options;
+  runner_options.initialize_from_ground_truth = true;
+  return runEstimator(estimator, input, runner_options);
+}
+
+/// A learned measurement noise of 1 cm and 0.3 deg per frame pair (20 Hz).
+inline Vector6d replayVariance() {
+  Vector6d variance;
+  variance << Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(std::pow(0.3 * M_PI / 180.0, 2));
+  return variance;
+}
+
 }  // namespace ssf::test

@@ -32,7 +32,9 @@ enum class LinearSolverKind { kDenseSchur, kSparseSchur, kDenseQr, kSparseNormal
 struct SolverOptions {
   LinearSolverKind linear_solver = LinearSolverKind::kDenseSchur;  ///< sparse_schur uses SuiteSparse
   int max_iterations = 8;              ///< Levenberg-Marquardt iterations per frame [-]
-  double max_solver_time_s = 0.05;     ///< wall-time budget per frame [s]
+  /// Wall-time budget per frame [s]. A safety cap only: a budget that binds makes results
+  /// depend on machine load, and comparisons must be reproducible (iterations bound the work).
+  double max_solver_time_s = 1.0;
   int num_threads = 1;                 ///< Ceres threads [-]
 };
 
