@@ -128,17 +128,33 @@ std::filesystem::path defaultModelPath(const std::string& variant) {
   return source_tree;
 }
 
-/// neural-vo | neural-direct | neural-soft | neural-hard: the paper's neural-only odometry.
-EstimatorBundle makeNeuralOdometry(const EstimatorRequest& request, const Sequence& sequence,
-                                   const std::string& variant) {
-  const std::filesystem::path model = request.model.empty() ? defaultModelPath(variant) : std::filesystem::path(request.model);
-  if (!std::filesystem::exists(model)) {
-    throw InputError(model.string(), 0, "--model",
+/// The requested model (or the shipped weights of `default_variant`), loaded as a
+/// streaming front end on the dataset's camera clock.
+struct LoadedFrontend {
+  std::filesystem::path model;
+  std::shared_ptr<RelativePoseSource> source;
+};
+
+LoadedFrontend loadFrontend(const EstimatorRequest& request, const Sequence& sequence,
+                            const std::string& default_variant) {
+  LoadedFrontend loaded;
+  loaded.model = request.model.empty() ? defaultModelPath(default_variant) : std::filesystem::path(request.model);
+  if (!std::filesystem::exists(loaded.model)) {
+    throw InputError(loaded.model.string(), 0, "--model",
                      "model file not found (train one with `ssf train`, see learned/train_shipped.sh)");
   }
   learned::LearnedFrontendOptions frontend;
   frontend.time_offset_ns = sequence.cameras.front().calibration.time_offset_ns;
-  std::shared_ptr<RelativePoseSource> source = learned::loadLearnedFrontend(model, frontend);
+  loaded.source = learned::loadLearnedFrontend(loaded.model, frontend);
+  return loaded;
+}
+
+/// neural-vo | neural-direct | neural-soft | neural-hard: the paper's neural-only odometry.
+EstimatorBundle makeNeuralOdometry(const EstimatorRequest& request, const Sequence& sequence,
+                                   const std::string& variant) {
+  const LoadedFrontend loaded = loadFrontend(request, sequence, variant);
+  const std::filesystem::path& model = loaded.model;
+  std::shared_ptr<RelativePoseSource> source = loaded.source;
   if (source->name() != "learned-" + variant) {
     throw InputError(model.string(), 0, "--model",
                      "is a " + source->name() + " model but the estimator asks for neural-" + variant);
@@ -146,7 +162,7 @@ EstimatorBundle makeNeuralOdometry(const EstimatorRequest& request, const Sequen
   if (request.verbose) std::cout << "# learned model: " << model.string() << " (" << source->name() << ")\n";
   NeuralOdometryOptions options;
   options.name = "neural-" + variant;
-  options.time_offset_ns = frontend.time_offset_ns;
+  options.time_offset_ns = sequence.cameras.front().calibration.time_offset_ns;
   auto estimator = std::make_unique<NeuralOdometry>(source, options);
   const NeuralOdometry* odometry = estimator.get();
   EstimatorBundle bundle;
@@ -165,14 +181,9 @@ EstimatorBundle makeNeuralOdometry(const EstimatorRequest& request, const Sequen
 /// msckf-learned: the MSCKF plus a relative-pose update between consecutive clones
 /// from the learned front end (default weights: the soft-fusion model).
 EstimatorBundle makeMsckfLearned(const EstimatorRequest& request, const Sequence& sequence) {
-  const std::filesystem::path model = request.model.empty() ? defaultModelPath("soft") : std::filesystem::path(request.model);
-  if (!std::filesystem::exists(model)) {
-    throw InputError(model.string(), 0, "--model",
-                     "model file not found (train one with `ssf train`, see learned/train_shipped.sh)");
-  }
-  learned::LearnedFrontendOptions frontend;
-  frontend.time_offset_ns = sequence.cameras.front().calibration.time_offset_ns;
-  std::shared_ptr<RelativePoseSource> learned_source = learned::loadLearnedFrontend(model, frontend);
+  const LoadedFrontend loaded = loadFrontend(request, sequence, "soft");
+  const std::filesystem::path& model = loaded.model;
+  std::shared_ptr<RelativePoseSource> learned_source = loaded.source;
   if (request.verbose) std::cout << "# learned model: " << model.string() << " (" << learned_source->name() << ")\n";
   auto source = makeKltSource(request, sequence);
   auto recorder = std::make_shared<std::vector<RelativePoseMeasurement>>();
@@ -216,14 +227,9 @@ EstimatorBundle makeMsckfLearned(const EstimatorRequest& request, const Sequence
 /// variant) and optimizer-full (IMU + learned + KLT reprojection; default weights: soft).
 EstimatorBundle makeHybrid(const EstimatorRequest& request, const Sequence& sequence, const std::string& variant,
                            optimizer::SlidingWindowMode mode) {
-  const std::filesystem::path model = request.model.empty() ? defaultModelPath(variant) : std::filesystem::path(request.model);
-  if (!std::filesystem::exists(model)) {
-    throw InputError(model.string(), 0, "--model",
-                     "model file not found (train one with `ssf train`, see learned/train_shipped.sh)");
-  }
-  learned::LearnedFrontendOptions frontend;
-  frontend.time_offset_ns = sequence.cameras.front().calibration.time_offset_ns;
-  std::shared_ptr<RelativePoseSource> learned_source = learned::loadLearnedFrontend(model, frontend);
+  const LoadedFrontend loaded = loadFrontend(request, sequence, variant);
+  const std::filesystem::path& model = loaded.model;
+  std::shared_ptr<RelativePoseSource> learned_source = loaded.source;
   if (mode == optimizer::SlidingWindowMode::kHybrid && learned_source->name() != "learned-" + variant) {
     throw InputError(model.string(), 0, "--model",
                      "is a " + learned_source->name() + " model but the estimator asks for hybrid-" + variant);
