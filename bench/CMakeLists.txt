@@ -47,6 +47,13 @@ target_link_libraries(ssf_real_motion_bench PRIVATE ssf::simulator ssf::datasets
 target_compile_definitions(ssf_real_motion_bench PRIVATE SSF_SHARED_DATA_DIR="${SSF_SHARED_DATA_DIR}"
   SSF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Threaded rendering: ms per frame (wall and whole-process CPU) of KITTI 05 at 620x188 with
+# 1, 2 and all render threads (RenderOptions::threads). Needs ../shared/data.
+add_executable(ssf_parallel_render_bench parallel_render_bench.cpp)
+target_link_libraries(ssf_parallel_render_bench PRIVATE ssf::simulator ssf::datasets benchmark::benchmark ssf_warnings)
+target_compile_definitions(ssf_parallel_render_bench PRIVATE SSF_SHARED_DATA_DIR="${SSF_SHARED_DATA_DIR}"
+  SSF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # Exact optical-flow ground truth per frame pair at 256x128 (projection + occlusion alone, and
 # with the one depth render per pair that writeFlowSequence pays), one thread.
 add_executable(ssf_flow_bench flow_bench.cpp)

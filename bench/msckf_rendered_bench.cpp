@@ -12,7 +12,9 @@
 //    Jacobians off.
 //
 //   ssf_msckf_rendered_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-//   ssf_msckf_rendered_bench --monte-carlo=20 --duration=8 [--pixel-noise=PX] [--no-fej]
+//   ssf_msckf_rendered_bench --monte-carlo=20 --duration=8 [--pixel-noise=PX] [--no-fej] [--frontend-config=YAML]
+// --frontend-config takes the KLT settings of a front-end YAML (config/frontends/klt.yaml
+// layout) instead of the built-in defaults, for --monte-carlo and for the timings.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,6 +34,7 @@
 #include "ssf/estimator/msckf_chi_square.h"
 #include "ssf/estimator/msckf_estimator.h"
 #include "ssf/frontends/klt_observation_source.h"
+#include "ssf/frontends/tracker_config.h"
 #include "ssf/frontends/tracker_factory.h"
 #include "ssf/simulator/simulation.h"
 
@@ -94,6 +97,7 @@ struct RunStats {
 /// the runner's ordering: every IMU sample up to the frame and the first after it.
 double g_pixel_noise_px = 0.0;  ///< --pixel-noise: overrides MsckfOptions::pixel_noise_px when > 0
 bool g_no_fej = false;          ///< --no-fej: first-estimate Jacobians off
+ssf::KltOptions g_klt;          ///< --frontend-config: the KLT settings (built-in defaults otherwise)
 
 RunStats runSequence(const Simulation& sim, const std::vector<cv::Mat>& frames, const ssf::KltOptions& klt,
                      const ssf::ImuState& init, bool collect_nees) {
@@ -170,7 +174,7 @@ void BM_KltMsckfRendered(benchmark::State& state) {
   static std::map<int, Rendered> cache;
   Rendered& rendered = cache[width];
   if (!rendered.sim) rendered = render(MotionProfile::kMav, 7, 3.5, width, height, 60);
-  ssf::KltOptions klt;
+  ssf::KltOptions klt = g_klt;
   klt.max_features = static_cast<int>(state.range(2));
   const ssf::ImuState init = initialState(*rendered.sim);
   std::size_t frames = 0;
@@ -195,14 +199,23 @@ int monteCarlo(int runs, double duration_s, MotionProfile profile) {
     const Rendered r = render(profile, 100 + static_cast<std::uint64_t>(run), duration_s, 256, 128, 1u << 30);
     const ssf::ImuState truth0 = initialState(*r.sim);
     const ssf::MsckfEstimatorOptions options = msckfOptions(r.sim->sequence());
-    // Start from a draw of the initial covariance so that the NEES is meaningful.
-    const ssf::MsckfState prior(truth0, options.filter);
+    // Start from a draw of the initial covariance so that the NEES is meaningful: the one
+    // initializeFromState gives the filter (known_state_initial_std for the IMU state).
+    ssf::MsckfOptions drawn = options.filter;
+    const ssf::MsckfInitialStd& known = options.filter.known_state_initial_std;
+    drawn.initial_std.attitude_rad = known.attitude_rad;
+    drawn.initial_std.yaw_rad = known.yaw_rad;
+    drawn.initial_std.position_m = known.position_m;
+    drawn.initial_std.velocity_mps = known.velocity_mps;
+    drawn.initial_std.gyro_bias_radps = known.gyro_bias_radps;
+    drawn.initial_std.accel_bias_mps2 = known.accel_bias_mps2;
+    const ssf::MsckfState prior(truth0, drawn);
     std::mt19937_64 rng(5000 + static_cast<std::uint64_t>(run));
     std::normal_distribution<double> normal(0.0, 1.0);
     ssf::ImuErrorVector w;
     for (int i = 0; i < ssf::kImuErrorDim; ++i) w(i) = normal(rng);
     const Eigen::MatrixXd L = prior.P.topLeftCorner(ssf::kImuErrorDim, ssf::kImuErrorDim).llt().matrixL();
-    const RunStats s = runSequence(*r.sim, r.frames, ssf::KltOptions{}, ssf::boxPlus(truth0, L * w), true);
+    const RunStats s = runSequence(*r.sim, r.frames, g_klt, ssf::boxPlus(truth0, L * w), true);
     double mean = 0.0;
     for (double n : s.pose_nees) mean += n;
     mean /= std::max<std::size_t>(1, s.pose_nees.size());
@@ -237,6 +250,7 @@ int main(int argc, char** argv) {
     if (std::strncmp(argv[i], "--duration=", 11) == 0) duration_s = std::atof(argv[i] + 11);
     if (std::strncmp(argv[i], "--pixel-noise=", 14) == 0) g_pixel_noise_px = std::atof(argv[i] + 14);
     if (std::strcmp(argv[i], "--no-fej") == 0) g_no_fej = true;
+    if (std::strncmp(argv[i], "--frontend-config=", 18) == 0) g_klt = ssf::loadFeatureTrackerOptions(argv[i] + 18).klt;
     if (std::strncmp(argv[i], "--profile=", 10) == 0) {
       const auto p = ssf::simulator::motionProfileFromString(argv[i] + 10);
       if (!p) {
@@ -247,6 +261,13 @@ int main(int argc, char** argv) {
     }
   }
   if (runs > 0) return monteCarlo(runs, duration_s, profile);
+  // Google Benchmark rejects flags it does not know: pass it only its own.
+  std::vector<char*> benchmark_args;
+  for (int i = 0; i < argc; ++i) {
+    if (i == 0 || std::strncmp(argv[i], "--frontend-config=", 18) != 0) benchmark_args.push_back(argv[i]);
+  }
+  argc = static_cast<int>(benchmark_args.size());
+  argv = benchmark_args.data();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

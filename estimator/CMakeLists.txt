@@ -41,6 +41,8 @@ ssf_add_library(NAME optimizer
     src/optimizer/learned_residual_weighting.cpp
     src/optimizer/sliding_window_estimator.cpp
     src/optimizer/sliding_window_config.cpp
+    src/optimizer/replayed_relative_pose_source.cpp
+    src/optimizer/learned_rotation_consistency.cpp
 
   LINK_PUBLIC ssf::estimator Ceres::ceres
   LINK_PRIVATE yaml-cpp)

@@ -13,6 +13,8 @@ ssf_add_library(NAME evaluation
     src/evaluation_json.cpp
     src/relative_pose_csv.cpp
     src/mask_analysis.cpp
+    src/frame_relative_error.cpp
+    src/frame_baselines.cpp
   LINK_PUBLIC ssf::datasets nlohmann_json::nlohmann_json)
 # The label structs (ssf/degradations/labels.h) are all the split needs; link the
 # library when it is part of the build, else use its header alone.

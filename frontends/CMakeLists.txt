@@ -5,6 +5,7 @@ ssf_add_library(NAME frontends
   SOURCES
     src/klt_options.cpp
     src/pyramidal_flow.cpp
+    src/affine_refinement.cpp
     src/grid_detector.cpp
     src/epipolar_ransac.cpp
     src/klt_tracker.cpp

@@ -11,8 +11,15 @@ if(SSF_WITH_TORCH)
       src/checkpoint.cpp
       src/trainer.cpp
       src/learned_frontend.cpp
+      src/flow_decoder.cpp
+      src/flow_loss.cpp
+      src/flow_data.cpp
+      src/encoder_checkpoint.cpp
+      src/flow_pretrainer.cpp
     LINK_PUBLIC ssf::estimator
     LINK_PRIVATE ${TORCH_LIBRARIES} ssf::datasets ssf::degradations yaml-cpp ${OpenCV_LIBS})
+  # Flow pretraining reads the simulator's .flo files (flow_ground_truth.h).
+  target_link_libraries(ssf_learned PRIVATE ssf::simulator)
   # Tests and benchmarks reach the private (torch) headers.
   set(SSF_LEARNED_PRIVATE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/src CACHE INTERNAL "")
 endif()

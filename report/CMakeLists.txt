@@ -9,6 +9,7 @@ ssf_add_library(NAME report
     src/evaluation_report.cpp
     src/comparison_tables.cpp
     src/comparison_figures.cpp
+    src/comparison_frame_table.cpp
     src/comparison_report.cpp
   LINK_PUBLIC ssf::evaluation nlohmann_json::nlohmann_json
   LINK_PRIVATE ssf::datasets)

@@ -21,6 +21,7 @@ target_sources(ssf PRIVATE
   ssf/compare_datasets.cpp
   ssf/compare_runs.cpp
   ssf/compare_scoring.cpp
+  ssf/compare_baselines.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_experiment.cpp)
 # config/experiments/default.yaml compiled in (regenerated when the file changes).
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/default_experiment.cpp
@@ -42,6 +43,7 @@ install(TARGETS ssf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # ssf train and the neural-* estimators (learned/, libtorch), only with SSF_WITH_TORCH.
 if(SSF_WITH_TORCH)
   target_sources(ssf PRIVATE ssf/command_train.cpp)
+  target_sources(ssf PRIVATE ssf/command_pretrain_flow.cpp)
   target_link_libraries(ssf PRIVATE ssf::learned)
   target_compile_definitions(ssf PRIVATE SSF_HAVE_TORCH)
   set_source_files_properties(ssf/command_train.cpp PROPERTIES

@@ -7,6 +7,8 @@
 #     and on the same profile without one (the initializer must not fire while moving).
 # Usage: tools/msckf_figures.sh BUILD_DIR OUT_DIR [SEED] [PROFILES...]
 # Simulated folders are reused when present. Prints one summary line per run.
+# Environment: PARTS (default "clean all static") picks the parts; RUN_ARGS is added to
+# every `ssf run` (e.g. RUN_ARGS="--frontend-config config/frontends/klt_256x128.yaml").
 set -euo pipefail
 build=${1:?build dir}
 out=${2:?output dir}
@@ -14,6 +16,9 @@ seed=${3:-1}
 shift $(( $# < 3 ? $# : 3 ))
 profiles=${*:-mav car handheld}
 ssf="$build/tools/ssf"
+parts=${PARTS:-clean all static}
+read -r -a run_args <<< "${RUN_ARGS:-}"
+has_part() { [[ " $parts " == *" $1 "* ]]; }
 config_dir="$(cd "$(dirname "$0")/.." && pwd)/config/simulator"
 mkdir -p "$out"
 
@@ -40,19 +45,24 @@ failures() { sed -n 's/^  "failures": \([0-9]*\),*/\1/p' "$1"; }
 for profile in $profiles; do
   data="$out/${profile}_60s_seed${seed}"
   simulate "$profile" "$seed" 60 "$data"
-  "$ssf" run -e msckf "$data" --init ground-truth --out "$out/$profile.tum" --diagnostics "$out/$profile.json" >/dev/null
-  echo "$profile clean 60 s: $(evaluate "$data" "$out/$profile.tum" "$out/${profile}_eval.json") failures $(failures "$out/$profile.json")"
-  for s in 1 2 3; do
-    "$ssf" run -e msckf "$data" --init ground-truth --degrade all --seed "$s" --out "$out/${profile}_all$s.tum" \
-        --diagnostics "$out/${profile}_all$s.json" >/dev/null
-    echo "$profile all seed $s: $(evaluate "$data" "$out/${profile}_all$s.tum" "$out/${profile}_all${s}_eval.json") failures $(failures "$out/${profile}_all$s.json")"
-  done
+  if has_part clean; then
+    "$ssf" run -e msckf "$data" --init ground-truth "${run_args[@]}" --out "$out/$profile.tum" --diagnostics "$out/$profile.json" >/dev/null
+    echo "$profile clean 60 s: $(evaluate "$data" "$out/$profile.tum" "$out/${profile}_eval.json") failures $(failures "$out/$profile.json")"
+  fi
+  if has_part all; then
+    for s in 1 2 3; do
+      "$ssf" run -e msckf "$data" --init ground-truth --degrade all --seed "$s" "${run_args[@]}" --out "$out/${profile}_all$s.tum" \
+          --diagnostics "$out/${profile}_all$s.json" >/dev/null
+      echo "$profile all seed $s: $(evaluate "$data" "$out/${profile}_all$s.tum" "$out/${profile}_all${s}_eval.json") failures $(failures "$out/${profile}_all$s.json")"
+    done
+  fi
+  has_part static || continue
   still="$out/${profile}_still_start.yaml"
   sed 's/^still_start_s:.*/still_start_s: 1.5/' "$config_dir/$profile.yaml" > "$still"
   simulate "$profile" "$seed" 20 "$out/${profile}_20s_still" "$still"
   simulate "$profile" "$seed" 20 "$out/${profile}_20s_moving"
   for kind in still moving; do
-    "$ssf" run -e msckf "$out/${profile}_20s_$kind" --init static --out "$out/${profile}_static_$kind.tum" \
+    "$ssf" run -e msckf "$out/${profile}_20s_$kind" --init static "${run_args[@]}" --out "$out/${profile}_static_$kind.tum" \
         --diagnostics "$out/${profile}_static_$kind.json" >/dev/null 2>&1
     json="$out/${profile}_static_$kind.json"
     init=$(sed -n 's/^  "initialized_at_s": \(.*\),/\1/p' "$json")

@@ -7,7 +7,7 @@ sliding_window:
   mode: classical                  # hybrid | classical | full
   window_size: 10                  # [frames] in the window, each a pose + speed-bias block
   max_imu_gap_s: 0.03              # [s] a larger hole between IMU samples is a missing IMU window
-  imu_gap_information_scale: 0.01  # share of its information the IMU factor bridging a hole keeps
+  imu_gap_information_scale: 1.0e-4  # share of its information the IMU factor bridging a hole keeps (interpolation across a hole is poor)
   imu_gate_ratio: 50.0             # an IMU factor whose chi-square after the first solve exceeds this x the window median is down-weighted like a hole (0 disables)
   marginalization_eigenvalue_epsilon: 1.0e-8   # relative; smaller eigenvalues of the prior count as 0
   solver:
@@ -28,6 +28,11 @@ sliding_window:
     gate_exponent: 1.0             # gamma
     loss: huber                    # none | huber | cauchy
     loss_scale: 3.0                # in whitened units
+    rotation_consistency_frames: 40      # learned rotation variance >= its measured disagreement with the gyro, drift counted over this many pairs (0 disables)
+    rotation_consistency_min_samples: 5  # pairs before that floor applies
+    outlier_confidence: 0.9999           # chi-square(6) test at the IMU prediction; a failing measurement is left out (0 disables)
+    outlier_velocity_std_mps: 0.5        # [m/s] velocity uncertainty of that prediction
+    outlier_max_consecutive: 3           # after this many rejections in a row the next measurement is taken
   visual:                          # inverse-depth reprojection of KLT tracks (classical, full)
     pixel_noise_px: 1.0            # [px] std
     min_track_length: 3            # observations before a track is triangulated

@@ -19,6 +19,15 @@ klt:
   lk_max_iterations: 30
   lk_epsilon_px: 0.01        # [px]
   lk_min_eigenvalue: 0.0001
+  # anchor refinement: affine LK of each track against its anchor patch (the frame it
+  # was detected or last re-anchored in), started at the frame-to-frame result
+  anchor_refinement: true
+  anchor_max_age_frames: 10          # [frames]; re-anchor after this many tracked frames
+  anchor_max_correction_px: 1.0      # [px]; drop when the refinement moves a track further
+  anchor_pyramid_levels: 1           # translation-only refinement (anchor_affine: false) only
+  anchor_affine: true                # affine patch warp instead of translation-only LK
+  anchor_reanchor_on_failure: false  # true: keep failed refinements at the frame-to-frame position
+  anchor_max_deformation: 0.5        # max |A - I| of the affine warp
   # outlier rejection
   forward_backward_check: true
   fb_threshold_px: 0.5       # [px]

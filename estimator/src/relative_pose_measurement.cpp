@@ -24,7 +24,7 @@ std::string relativePoseCsvHeader() {
 
 std::string toCsvRow(const RelativePoseMeasurement& m) {
   std::ostringstream out;
-  out.precision(9);
+  out.precision(17);   // max_digits10: a replayed recording (hybrid-replay) reproduces its run
   out << m.t_prev_ns << ',' << m.t_curr_ns << ',' << m.index;
   const Vector6d xi_parts = [&] {
     Vector6d v;

@@ -43,6 +43,13 @@ std::optional<OptionProblem> findKltOptionsProblem(const KltOptions& o) {
   c.require(finite(o.lk_epsilon_px) && o.lk_epsilon_px > 0.0, "lk_epsilon_px", o.lk_epsilon_px, "> 0");
   c.require(finite(o.lk_min_eigenvalue) && o.lk_min_eigenvalue >= 0.0, "lk_min_eigenvalue", o.lk_min_eigenvalue,
             ">= 0");
+  c.require(o.anchor_max_age_frames >= 1, "anchor_max_age_frames", o.anchor_max_age_frames, ">= 1");
+  c.require(finite(o.anchor_max_correction_px) && o.anchor_max_correction_px > 0.0, "anchor_max_correction_px",
+            o.anchor_max_correction_px, "> 0");
+  c.require(o.anchor_pyramid_levels >= 0 && o.anchor_pyramid_levels <= 8, "anchor_pyramid_levels",
+            o.anchor_pyramid_levels, "in [0, 8]");
+  c.require(finite(o.anchor_max_deformation) && o.anchor_max_deformation > 0.0, "anchor_max_deformation",
+            o.anchor_max_deformation, "> 0");
   c.require(finite(o.fb_threshold_px) && o.fb_threshold_px > 0.0, "fb_threshold_px", o.fb_threshold_px, "> 0");
   c.require(finite(o.ransac_threshold_px) && o.ransac_threshold_px > 0.0, "ransac_threshold_px",
             o.ransac_threshold_px, "> 0");

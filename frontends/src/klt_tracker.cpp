@@ -1,5 +1,6 @@
 #include "ssf/frontends/klt_tracker.h"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,6 +20,8 @@ void KltTracker::reset() {
   has_previous_ = false;
   previous_pyramid_.clear();
   previous_features_.clear();
+  previous_anchors_.clear();
+  anchor_pyramids_.clear();
   // next_id_ is kept: ids are never reused.
 }
 
@@ -58,7 +61,101 @@ TrackedFeature KltTracker::makeFeature(TrackId id, const cv::Point2f& uv, Timest
   return f;
 }
 
-void KltTracker::continueTracks(const FlowPyramid& pyramid, TrackedFrame& frame) const {
+const FlowPyramid* KltTracker::anchorPyramid(std::uint64_t frame) const {
+  for (const auto& [index, pyramid] : anchor_pyramids_) {
+    if (index == frame) return &pyramid;
+  }
+  return nullptr;
+}
+
+std::vector<std::size_t> KltTracker::refineAgainstAnchors(const FlowPyramid& pyramid, const std::vector<std::size_t>& kept,
+                                                          std::vector<cv::Point2f>& points,
+                                                          std::vector<Eigen::Matrix2d>& deformations,
+                                                          std::vector<unsigned char>& reanchor,
+                                                          TrackingStats& stats) const {
+  deformations.resize(kept.size());
+  reanchor.assign(kept.size(), 0);
+  for (std::size_t j = 0; j < kept.size(); ++j) deformations[j] = previous_anchors_[kept[j]].A;
+  AffineRefinementOptions affine;
+  affine.half_window_px = options_.lk_window_px / 2;
+  affine.max_iterations = options_.lk_max_iterations;
+  affine.epsilon_px = options_.lk_epsilon_px;
+  affine.max_deformation = options_.anchor_max_deformation;
+  // Grouped by anchor frame (at most anchor_max_age_frames + 1 groups): one pyramid
+  // look-up per group, and one LK call per group for the translation-only refinement.
+  std::vector<std::size_t> order(kept.size());
+  for (std::size_t j = 0; j < kept.size(); ++j) order[j] = j;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return previous_anchors_[kept[a]].frame < previous_anchors_[kept[b]].frame;
+  });
+  std::vector<unsigned char> pass(kept.size(), 1);
+  const double max_correction2 = options_.anchor_max_correction_px * options_.anchor_max_correction_px;
+  const double border = options_.border_px;
+  std::size_t begin = 0;
+  while (begin < order.size()) {
+    const std::uint64_t anchor_frame = previous_anchors_[kept[order[begin]]].frame;
+    std::size_t end = begin;
+    while (end < order.size() && previous_anchors_[kept[order[end]]].frame == anchor_frame) ++end;
+    // An anchor in the previous frame is the patch the frame-to-frame flow just used.
+    const FlowPyramid* anchor = anchor_frame + 1 == frame_index_ ? nullptr : anchorPyramid(anchor_frame);
+    if (anchor != nullptr && options_.anchor_affine) {
+      const cv::Mat& anchor_image = (*anchor)[0];
+      const cv::Mat& image = pyramid[0];
+      for (std::size_t g = begin; g < end; ++g) {
+        const std::size_t j = order[g];
+        const TrackAnchor& a = previous_anchors_[kept[j]];
+        AffinePatch guess;
+        guess.centre = Eigen::Vector2d(points[j].x, points[j].y);
+        guess.A = a.A;
+        const AffinePatch fit = refineAffinePatch(anchor_image, Eigen::Vector2d(a.uv.x, a.uv.y), image, guess, affine);
+        const bool ok = fit.ok && (fit.centre - guess.centre).squaredNorm() <= max_correction2 &&
+                        camera_.isInside(fit.centre, border);
+        if (ok) {
+          points[j] = cv::Point2f(static_cast<float>(fit.centre.x()), static_cast<float>(fit.centre.y()));
+          deformations[j] = fit.A;
+        } else if (options_.anchor_reanchor_on_failure) {
+          reanchor[j] = 1;
+          ++stats.reanchored;
+        } else {
+          pass[j] = 0;
+          ++stats.rejected_anchor;
+        }
+      }
+    } else if (anchor != nullptr) {
+      std::vector<cv::Point2f> from, guesses;
+      for (std::size_t g = begin; g < end; ++g) {
+        from.push_back(previous_anchors_[kept[order[g]]].uv);
+        guesses.push_back(points[order[g]]);
+      }
+      const FlowResult refined = refinePyramidalLk(*anchor, pyramid, from, guesses, options_.anchor_pyramid_levels, options_);
+      for (std::size_t g = begin; g < end; ++g) {
+        const std::size_t j = order[g];
+        const cv::Point2f p = refined.points[g - begin];
+        const cv::Point2f d = p - points[j];
+        const bool ok = refined.ok[g - begin] != 0 && d.dot(d) <= max_correction2 &&
+                        camera_.isInside(Eigen::Vector2d(p.x, p.y), border);
+        if (ok) {
+          points[j] = p;
+        } else if (options_.anchor_reanchor_on_failure) {
+          reanchor[j] = 1;
+          ++stats.reanchored;
+        } else {
+          pass[j] = 0;
+          ++stats.rejected_anchor;
+        }
+      }
+    }
+    begin = end;
+  }
+  std::vector<std::size_t> passed;
+  passed.reserve(kept.size());
+  for (std::size_t j = 0; j < kept.size(); ++j) {
+    if (pass[j] != 0) passed.push_back(j);
+  }
+  return passed;
+}
+
+void KltTracker::continueTracks(const FlowPyramid& pyramid, TrackedFrame& frame, std::vector<TrackAnchor>& anchors) const {
   const std::size_t n = previous_features_.size();
   if (n == 0) return;
   std::vector<cv::Point2f> prev_points(n);
@@ -99,11 +196,43 @@ void KltTracker::continueTracks(const FlowPyramid& pyramid, TrackedFrame& frame)
     kept.swap(passed);
   }
 
+  std::vector<cv::Point2f> points(kept.size());
+  for (std::size_t j = 0; j < kept.size(); ++j) points[j] = forward.points[kept[j]];
+  std::vector<Eigen::Matrix2d> deformations(kept.size(), Eigen::Matrix2d::Identity());
+  std::vector<unsigned char> reanchor(kept.size(), 0);
+  if (options_.anchor_refinement && !kept.empty()) {
+    std::vector<unsigned char> reanchor_all;
+    const std::vector<std::size_t> passed = refineAgainstAnchors(pyramid, kept, points, deformations, reanchor_all, frame.stats);
+    std::vector<std::size_t> kept_passed;
+    std::vector<cv::Point2f> points_passed;
+    std::vector<Eigen::Matrix2d> deformations_passed;
+    reanchor.clear();
+    for (const std::size_t j : passed) {
+      kept_passed.push_back(kept[j]);
+      points_passed.push_back(points[j]);
+      deformations_passed.push_back(deformations[j]);
+      reanchor.push_back(reanchor_all[j]);
+    }
+    kept.swap(kept_passed);
+    points.swap(points_passed);
+    deformations.swap(deformations_passed);
+  }
+
   std::vector<TrackedFeature> carried;
+  std::vector<TrackAnchor> carried_anchors;
   carried.reserve(kept.size());
-  for (const std::size_t i : kept) {
-    const TrackedFeature& before = previous_features_[i];
-    carried.push_back(makeFeature(before.id, forward.points[i], before.first_t_ns, before.length + 1));
+  carried_anchors.reserve(kept.size());
+  for (std::size_t j = 0; j < kept.size(); ++j) {
+    const TrackedFeature& before = previous_features_[kept[j]];
+    carried.push_back(makeFeature(before.id, points[j], before.first_t_ns, before.length + 1));
+    TrackAnchor anchor = previous_anchors_[kept[j]];
+    anchor.A = deformations[j];
+    // An old anchor is replaced by the refined position here: the error then grows only
+    // by one refinement per anchor_max_age_frames instead of one LK step per frame.
+    if (reanchor[j] != 0 || frame_index_ - anchor.frame >= static_cast<std::uint64_t>(options_.anchor_max_age_frames)) {
+      anchor = TrackAnchor{frame_index_, points[j], Eigen::Matrix2d::Identity()};
+    }
+    carried_anchors.push_back(anchor);
   }
 
   if (options_.ransac && !carried.empty()) {
@@ -119,15 +248,18 @@ void KltTracker::continueTracks(const FlowPyramid& pyramid, TrackedFrame& frame)
     ransac.max_iterations = options_.ransac_max_iterations;
     const std::vector<unsigned char> inlier = epipolarInliers(xn0, xn1, ransac);
     std::vector<TrackedFeature> inliers;
+    std::vector<TrackAnchor> inlier_anchors;
     inliers.reserve(carried.size());
     for (std::size_t j = 0; j < carried.size(); ++j) {
       if (inlier[j] != 0) {
         inliers.push_back(carried[j]);
+        inlier_anchors.push_back(carried_anchors[j]);
       } else {
         ++frame.stats.rejected_ransac;
       }
     }
     carried.swap(inliers);
+    carried_anchors.swap(inlier_anchors);
   }
 
   // previous_features_ is sorted by id and `carried` keeps its order, so both lists
@@ -142,6 +274,7 @@ void KltTracker::continueTracks(const FlowPyramid& pyramid, TrackedFrame& frame)
   }
   frame.stats.tracked = static_cast<int>(carried.size());
   frame.features = std::move(carried);
+  anchors = std::move(carried_anchors);
 }
 
 void KltTracker::detectNew(const cv::Mat& image, TrackedFrame& frame) {
@@ -163,13 +296,29 @@ TrackedFrame KltTracker::track(TimestampNs t_ns, const cv::Mat& gray) {
   frame.t_ns = t_ns;
   const cv::Mat image = preprocess(gray);
   FlowPyramid pyramid = buildFlowPyramid(image, options_);
-  if (has_previous_) continueTracks(pyramid, frame);
+  std::vector<TrackAnchor> anchors;
+  if (has_previous_) continueTracks(pyramid, frame, anchors);
   detectNew(image, frame);
+  for (std::size_t i = anchors.size(); i < frame.features.size(); ++i) {
+    const Eigen::Vector2d& uv = frame.features[i].uv;
+    anchors.push_back(TrackAnchor{frame_index_, cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())),
+                                  Eigen::Matrix2d::Identity()});
+  }
 
+  if (options_.anchor_refinement) {
+    // Keep this frame's pyramid (the cv::Mat headers share pixels) and every older one an
+    // anchor still refers to.
+    anchor_pyramids_.emplace_back(frame_index_, pyramid);
+    std::uint64_t oldest = frame_index_;
+    for (const TrackAnchor& a : anchors) oldest = std::min(oldest, a.frame);
+    while (!anchor_pyramids_.empty() && anchor_pyramids_.front().first < oldest) anchor_pyramids_.pop_front();
+  }
   has_previous_ = true;
   previous_t_ns_ = t_ns;
   previous_pyramid_ = std::move(pyramid);
   previous_features_ = frame.features;
+  previous_anchors_ = std::move(anchors);
+  ++frame_index_;
   return frame;
 }
 

@@ -41,6 +41,20 @@ FlowResult trackPyramidalLk(const FlowPyramid& from, const FlowPyramid& to, cons
   return result;
 }
 
+FlowResult refinePyramidalLk(const FlowPyramid& from, const FlowPyramid& to, const std::vector<cv::Point2f>& from_points,
+                             const std::vector<cv::Point2f>& guesses, int levels, const KltOptions& options) {
+  FlowResult result;
+  if (from_points.empty()) return result;
+  std::vector<float> errors;
+  result.points = guesses;
+  cv::calcOpticalFlowPyrLK(from, to, from_points, result.points, result.ok, errors, windowOf(options), levels,
+                           termination(options), cv::OPTFLOW_USE_INITIAL_FLOW, options.lk_min_eigenvalue);
+  for (std::size_t i = 0; i < from_points.size(); ++i) {
+    if (!std::isfinite(result.points[i].x) || !std::isfinite(result.points[i].y)) result.ok[i] = 0;
+  }
+  return result;
+}
+
 std::vector<float> forwardBackwardErrors(const FlowPyramid& prev, const FlowPyramid& cur,
                                          const std::vector<cv::Point2f>& prev_points,
                                          const std::vector<cv::Point2f>& cur_points, const KltOptions& options) {

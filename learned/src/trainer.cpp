@@ -10,6 +10,7 @@
 #include <torch/torch.h>
 
 #include "checkpoint.h"
+#include "encoder_checkpoint.h"
 #include "network.h"
 #include "preprocessing.h"
 #include "ssf/datasets/atomic_output.h"
@@ -203,6 +204,11 @@ TrainResult trainNetwork(const TrainRequest& request) {
     if (request.log) request.log(line);
   };
 
+  // Read (format, checksum) before the slow data loading; shapes are checked on the network.
+  std::optional<PretrainedEncoder> pretrained;
+  if (request.encoder && !request.resume) pretrained = loadEncoderFile(*request.encoder);
+  if (request.encoder && request.resume) log("--encoder ignored: resuming from the checkpoint's weights");
+
   auto train_set = loadSequences(request.train_data, config, log);
   auto val_set = loadSequences(request.val_data, config, log);
 
@@ -248,6 +254,10 @@ TrainResult trainNetwork(const TrainRequest& request) {
     line << "target std (t m, r rad):";
     for (float v : n.target_std) line << " " << v;
     log(line.str());
+    if (pretrained) {
+      initializeVisualEncoder(net, *pretrained, request.encoder->string());
+      log("visual encoder from " + request.encoder->string() + " (" + pretrained->summary + ")");
+    }
   }
   net->to(device);
 

@@ -51,6 +51,13 @@ Table failuresTable(const ComparisonInput& input);
 Table robustnessTable(const ComparisonInput& input, const Cells& cells, std::size_t condition);
 std::vector<Table> perLabelTables(const ComparisonInput& input, const Cells& cells, std::size_t condition);
 
+// The paper's per-frame relative pose error with baselines (comparison_frame_table.cpp): one table per
+// dataset x condition, the lines checking that inertial variants beat vision-only on rotation and
+// every variant beats IMU dead reckoning on translation, and the same numbers for report.json.
+std::vector<Table> perFrameTables(const ComparisonInput& input, const Cells& cells);
+std::vector<std::string> perFrameFindings(const ComparisonInput& input, const Cells& cells);
+nlohmann::json perFrameData(const ComparisonInput& input, const Cells& cells);
+
 std::vector<Figure> trajectoryFigures(const ComparisonInput& input, const Cells& cells);  // Fig. 3
 std::vector<Figure> errorOverDistanceFigures(const ComparisonInput& input, const Cells& cells);
 std::vector<Figure> selectionByLabelFigures(const ComparisonInput& input, const Cells& cells);  // Fig. 4

@@ -133,6 +133,12 @@ Document buildComparisonReport(const ComparisonInput& input) {
   table5.tables = {comparison::familyTable(input, cells)};
   doc.sections.push_back(std::move(table5));
 
+  Section per_frame;
+  per_frame.heading = "Per-frame relative pose error (paper metric)";
+  per_frame.tables = comparison::perFrameTables(input, cells);
+  per_frame.paragraphs = comparison::perFrameFindings(input, cells);
+  if (!per_frame.tables.empty()) doc.sections.push_back(std::move(per_frame));
+
   doc.sections.push_back(failures(input, cells));
 
   const std::size_t all = comparison::conditionIndex(input, "all");
@@ -163,6 +169,9 @@ Document buildComparisonReport(const ComparisonInput& input) {
   }
   doc.sections.push_back(std::move(masks));
   doc.data = dataOf(input);
+  if (const nlohmann::json per_frame_data = comparison::perFrameData(input, cells); !per_frame_data.empty()) {
+    doc.data["per_frame"] = per_frame_data;
+  }
   return doc;
 }
 

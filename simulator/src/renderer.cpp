@@ -1,8 +1,12 @@
 #include "ssf/simulator/renderer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "ssf/simulator/random.h"
 
@@ -25,6 +29,7 @@ void checkOptions(const RenderOptions& o) {
   require(o.exposure_period_s > 0.0, "exposure_period_s must be > 0");
   require(o.gamma > 0.0, "gamma must be > 0");
   require(o.pixel_noise_std >= 0.0, "pixel_noise_std must be >= 0");
+  require(o.threads >= 0 && o.threads <= 256, "threads must be in [0, 256]");
 }
 
 void storeUnit(const Eigen::Vector3d& bearing, float* out) {
@@ -41,7 +46,45 @@ double hashNormal(std::uint64_t h) {
   return (s - 2.0) * 1.7320508075688772;
 }
 
+/// Runs rows(begin, end) over [0, height) on `threads` threads. Rows are handed out in
+/// small blocks from a shared counter, so sky rows (cheap) and road rows (expensive) even
+/// out; each row is written by exactly one thread.
+template <typename RowRange>
+void forEachRowBlock(int height, int threads, const RowRange& rows) {
+  const int workers = std::min(threads, height);
+  if (workers <= 1) {
+    rows(0, height);
+    return;
+  }
+  const int block = std::max(1, height / (8 * workers));
+  std::atomic<int> next{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  auto work = [&] {
+    try {
+      for (int begin = next.fetch_add(block); begin < height; begin = next.fetch_add(block)) {
+        rows(begin, std::min(height, begin + block));
+      }
+    } catch (...) {  // rethrown on the calling thread (an escaping exception would terminate)
+      next = height;
+      const std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(workers - 1));
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();  // the calling thread is one of the workers
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
 }  // namespace
+
+int effectiveRenderThreads(int threads) {
+  if (threads > 0) return threads;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
 
 Renderer::Renderer(const World& world, const CameraModel& camera, const RenderOptions& options)
     : world_(world), camera_(camera), options_(options) {
@@ -95,17 +138,26 @@ Eigen::Vector3d Renderer::shadeHit(const RayHit& hit, const Eigen::Vector3d& dir
 
 cv::Mat Renderer::render(const SE3& T_W_C, double t_s, std::uint64_t frame_index, bool color) const {
   const CameraIntrinsics& k = camera_.intrinsics();
+  const double gain = gainAt(t_s);
+  const std::uint64_t noise_seed = mix64(options_.seed ^ mix64(frame_index + 0x5EEDULL));
+  cv::Mat image(k.height, k.width, color ? CV_8UC3 : CV_8UC1);
+  forEachRowBlock(k.height, effectiveRenderThreads(options_.threads), [&](int begin, int end) {
+    renderRows(T_W_C, gain, noise_seed, color, begin, end, image);
+  });
+  return image;
+}
+
+void Renderer::renderRows(const SE3& T_W_C, double gain, std::uint64_t noise_seed, bool color, int row_begin,
+                          int row_end, cv::Mat& image) const {
+  const CameraIntrinsics& k = camera_.intrinsics();
   const int S = options_.supersampling;
   const int rays_per_pixel = S * S;
   const Eigen::Matrix3d R = T_W_C.rotationMatrix();
   const Eigen::Vector3d origin = T_W_C.translation();
-  const double gain = gainAt(t_s);
   const double inv_gamma = 1.0 / options_.gamma;
-  const std::uint64_t noise_seed = mix64(options_.seed ^ mix64(frame_index + 0x5EEDULL));
-  cv::Mat image(k.height, k.width, color ? CV_8UC3 : CV_8UC1);
   std::vector<std::optional<RayHit>> hits(static_cast<std::size_t>(rays_per_pixel));
   std::vector<Eigen::Vector3d> dirs(static_cast<std::size_t>(rays_per_pixel));
-  for (int y = 0; y < k.height; ++y) {
+  for (int y = row_begin; y < row_end; ++y) {
     auto* row = image.ptr<std::uint8_t>(y);
     for (int x = 0; x < k.width; ++x) {
       const std::size_t pixel = static_cast<std::size_t>(y) * k.width + x;
@@ -157,7 +209,6 @@ cv::Mat Renderer::render(const SE3& T_W_C, double t_s, std::uint64_t frame_index
       }
     }
   }
-  return image;
 }
 
 cv::Mat Renderer::renderDepth(const SE3& T_W_C) const {

@@ -205,6 +205,7 @@ void readRender(Section s, RenderOptions* r) {
   s.read("exposure_period_s", &r->exposure_period_s, 0.1, 1e4);
   s.read("gamma", &r->gamma, 0.2, 5.0);
   s.read("pixel_noise_std", &r->pixel_noise_std, 0.0, 50.0);
+  s.read("threads", &r->threads, 0, 256);  // 0 = hardware concurrency; pixels do not depend on it
   s.finish();
 }
 

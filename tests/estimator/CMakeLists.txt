@@ -110,3 +110,11 @@ ssf_add_gtest(NAME estimator_sliding_window_health_test
   SOURCES sliding_window_health_test.cpp
   LINK ssf::optimizer
   LABELS estimator integration)
+
+# The hybrid against a bad network: recorded measurements replayed reproduce the run;
+# a drifting, overconfident network with outliers and IMU holes stays near the truth
+# only with the gyro consistency check of the learned rotations.
+ssf_add_gtest(NAME estimator_sliding_window_learned_robustness_test
+  SOURCES sliding_window_learned_robustness_test.cpp
+  LINK ssf::optimizer ssf::evaluation
+  LABELS estimator integration)

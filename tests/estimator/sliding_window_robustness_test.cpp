@@ -73,8 +73,11 @@ TEST(SlidingWindowEstimator, InjectedDivergenceIsReportedAndRecovered) {
 
   // With the default limit the spike is dropped as implausible and bridged: no failure at all.
   // Track/frame chi-square gating is off here: this case checks the spike guard alone.
-  // With gating on, the bridged window ends at 0.216 m (1.5 %) instead of < 1 %: a known
-  // interplay between gating and the bridged IMU factor, not yet root-caused.
+  // With gating on it ends at 0.216 m (1.5 %) instead of 0.123 m, but not because of the
+  // spike: the same simulation without any spike also ends at 0.216 m with gating and
+  // 0.123 m without; no IMU window is gated, 473 tracks are, and this simulation has no
+  // outlier tracks. The track gate (each track re-tested at every solve at 0.999) discards
+  // inliers here: a property of the visual gating, measured, not yet tuned.
   SlidingWindowOptions guarded_options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kClassical);
   guarded_options.visual.chi2_gating = false;
   SlidingWindowEstimator guarded(guarded_options, nullptr, test::simulatedFrontend(sim));

@@ -58,3 +58,10 @@ add_test(NAME evaluation_cli_masks
           --labels ${_eval_data}/masks/labels.csv --angular-bin-width 25 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_masks)
 set_tests_properties(evaluation_cli_masks PROPERTIES LABELS "evaluation;cli"
   PASS_REGULAR_EXPRESSION "all +6   0.683   0.380\n  clean +3   0.567   0.467\n  occlusion +2   0.900   0.250\n  blur_noise +1   0.600     n/a\n  missing_imu +1   0.600     n/a\nwrote ")
+
+# The paper's per-frame relative pose error at camera frame times (missing frames counted)
+# and its baselines: constant velocity (hand-computed) and gyro integration (analytic rate).
+ssf_add_gtest(NAME evaluation_frame_metrics_test
+  SOURCES frame_relative_error_test.cpp frame_baselines_test.cpp
+  LINK ssf::evaluation
+  LABELS evaluation unit)

@@ -7,6 +7,7 @@ ssf_add_gtest(NAME frontends_klt_test
     grid_detector_test.cpp
     epipolar_ransac_test.cpp
     klt_tracker_synthetic_test.cpp
+    klt_anchor_refinement_test.cpp
     klt_tracker_euroc_test.cpp
     track_drawing_test.cpp
     tracker_config_test.cpp

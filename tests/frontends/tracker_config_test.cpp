@@ -48,6 +48,13 @@ TEST(TrackerConfig, RoundTripsEveryField) {
   k.equalization = ImageEqualization::kClahe;
   k.clahe_clip_limit = 3.5;
   k.clahe_tiles = 4;
+  k.anchor_refinement = false;
+  k.anchor_max_age_frames = 7;
+  k.anchor_max_correction_px = 0.6;
+  k.anchor_pyramid_levels = 2;
+  k.anchor_affine = false;
+  k.anchor_reanchor_on_failure = true;
+  k.anchor_max_deformation = 0.3;
   const std::string text = toYaml(options);
   const FeatureTrackerOptions back = parseFeatureTrackerOptions(text, "round_trip");
   EXPECT_EQ(toYaml(back), text);
@@ -56,6 +63,11 @@ TEST(TrackerConfig, RoundTripsEveryField) {
   EXPECT_EQ(back.klt.equalization, ImageEqualization::kClahe);
   EXPECT_FALSE(back.klt.ransac);
   EXPECT_DOUBLE_EQ(back.klt.lk_epsilon_px, 0.003);
+  EXPECT_FALSE(back.klt.anchor_refinement);
+  EXPECT_EQ(back.klt.anchor_max_age_frames, 7);
+  EXPECT_DOUBLE_EQ(back.klt.anchor_max_correction_px, 0.6);
+  EXPECT_TRUE(back.klt.anchor_reanchor_on_failure);
+  EXPECT_DOUBLE_EQ(back.klt.anchor_max_deformation, 0.3);
 }
 
 TEST(TrackerConfig, AbsentFieldsKeepDefaults) {

@@ -58,3 +58,40 @@ if(SSF_RUN_ESTIMATOR_SOURCE)
     message(FATAL_ERROR "examples/run_estimator: final position error '${CMAKE_MATCH_1}' m, expected < 0.5 m")
   endif()
 endif()
+
+# examples/learned_odometry: the shipped soft-fusion model, installed under
+# share/ssf/models, run through ssf::learned from outside the tree (torch builds only),
+# on a car sequence at the network's input size rendered by the installed `ssf simulate`.
+if(SSF_WITH_TORCH AND SSF_LEARNED_ODOMETRY_SOURCE)
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${SSF_LEARNED_ODOMETRY_SOURCE} -B ${SSF_SCRATCH}/build-learned-odometry
+                          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+                  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "configuring examples/learned_odometry against the installed package failed (${rc}): ${err}")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} --build ${SSF_SCRATCH}/build-learned-odometry RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "building examples/learned_odometry failed (${rc})")
+  endif()
+  set(car ${SSF_SCRATCH}/sim_car)
+  execute_process(COMMAND ${prefix}/bin/ssf simulate --profile car --seed 11 --duration 6 --resolution 128x64 --out ${car}
+                  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "the installed ssf simulate failed (${rc}): ${err}")
+  endif()
+  execute_process(COMMAND ${SSF_SCRATCH}/build-learned-odometry/ssf_learned_odometry
+                          ${prefix}/share/ssf/models/soft.pt ${car}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message("${out}")
+  # 6 s at 10 Hz: 61 frames, 60 consecutive pairs.
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "learned-soft: 60 measurements")
+    message(FATAL_ERROR "examples/learned_odometry failed (${rc}): ${out}${err}")
+  endif()
+  string(REGEX MATCH "translation error / motion ([0-9.e+-]+)" _ "${out}")
+  # The car moves about 1 m per frame; the shipped model measured a ratio of 0.20
+  # (2026-12-13). Half the motion would mean the model, its loading or the streaming
+  # order is broken. (Rotation is not checked: the car barely turns in 6 s.)
+  if(NOT CMAKE_MATCH_1 OR CMAKE_MATCH_1 GREATER 0.5)
+    message(FATAL_ERROR "examples/learned_odometry: translation error / motion '${CMAKE_MATCH_1}', expected < 0.5")
+  endif()
+endif()

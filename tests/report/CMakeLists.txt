@@ -9,3 +9,9 @@ ssf_add_gtest(NAME report_comparison_test
   SOURCES comparison_report_test.cpp
   LINK ssf::report
   LABELS report unit)
+
+# The per-frame relative pose error table with baselines (comparison_frame_table.cpp).
+ssf_add_gtest(NAME report_frame_table_test
+  SOURCES comparison_frame_table_test.cpp
+  LINK ssf::report
+  LABELS report unit)

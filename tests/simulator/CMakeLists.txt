@@ -12,6 +12,8 @@ ssf_add_gtest(NAME simulator_still_start_test SOURCES still_start_test.cpp LINK 
 # real motions: rendering along real EuRoC flights and KITTI drives (skip without ../shared/data)
 ssf_add_gtest(NAME simulator_euroc_flight_test SOURCES euroc_flight_test.cpp LINK ssf::simulator LABELS simulator)
 ssf_add_gtest(NAME simulator_kitti_drive_test SOURCES kitti_drive_test.cpp LINK ssf::simulator LABELS simulator)
+# Threaded rendering (RenderOptions::threads) gives byte-identical images for any thread count.
+ssf_add_gtest(NAME simulator_parallel_render_test SOURCES parallel_render_test.cpp LINK ssf::simulator LABELS simulator)
 # Exact optical flow from the renderer's depth (analytic translation / rotation / occlusion cases, .flo files).
 ssf_add_gtest(NAME simulator_flow_test SOURCES flow_ground_truth_test.cpp LINK ssf::simulator opencv_imgcodecs opencv_imgproc
               LABELS simulator)

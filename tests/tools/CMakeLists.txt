@@ -54,3 +54,11 @@ ssf_add_gtest(NAME tools_compare_experiment_test
   LINK ssf::degradations ssf::evaluation ssf::datasets yaml-cpp
   LABELS tools compare)
 target_include_directories(tools_compare_experiment_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/ssf)
+
+# config/experiments/learned_test.yaml: parses, held-out worlds, the paper's test splits.
+ssf_add_gtest(NAME tools_learned_test_experiment_test
+  SOURCES learned_test_experiment_test.cpp ${PROJECT_SOURCE_DIR}/tools/ssf/compare_experiment.cpp
+          ${PROJECT_SOURCE_DIR}/tools/ssf/compare_hash.cpp
+  LINK ssf::degradations ssf::evaluation ssf::datasets yaml-cpp
+  LABELS tools compare)
+target_include_directories(tools_learned_test_experiment_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/ssf)

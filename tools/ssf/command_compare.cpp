@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "compare_baselines.h"
 #include "compare_datasets.h"
 #include "compare_experiment.h"
 #include "compare_parallel.h"
@@ -229,6 +230,7 @@ int runCompare(const CompareOptions& o) {
   }
   for (const EstimatorSpec& e : experiment.estimators) {
     input.estimators.push_back({e.label, report::estimatorFamily(e.request.name)});
+    input.estimators.back().name = e.request.name;
   }
   for (const SkippedEstimator& s : experiment.skipped_estimators) input.skipped_estimators.emplace_back(s.name, s.reason);
   input.runs.resize(runs.size());
@@ -238,6 +240,9 @@ int runCompare(const CompareOptions& o) {
     const bool first_seed = run.seed == experiment.seeds.front();
     input.runs[i] = scoreRun(run, records[i], experiment, datasets[run.dataset], ground_truth[run.dataset], first_seed);
   });
+  std::vector<std::string> baseline_problems;
+  input.baselines = computeBaselines(experiment, datasets, ground_truth, runs, jobs, &baseline_problems);
+  for (const std::string& problem : baseline_problems) std::cerr << "ssf compare: warning: " << problem << "\n";
 
   report::WriteOptions write_options;
   write_options.render_plots = !o.no_plots;

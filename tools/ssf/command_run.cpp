@@ -41,6 +41,7 @@ struct RunOptions {
   std::string model;                    ///< learned model file; empty = shipped default
   std::string estimator_config;         ///< estimator YAML; empty = defaults
   std::string measurements;             ///< per-frame learned measurements CSV; empty = not written
+  std::string replay_measurements;      ///< hybrid-replay: recorded measurements CSV to feed
 };
 
 std::optional<DegradationConfig> degradationConfig(const RunOptions& options) {
@@ -68,6 +69,7 @@ int runRun(const RunOptions& options) {
   request.estimator.frontend_config = options.frontend_config;
   request.estimator.model = options.model;
   request.estimator.estimator_config = options.estimator_config;
+  request.estimator.replay_measurements = options.replay_measurements;
   request.degradation = degradation;
   request.initialize_from_ground_truth = from_ground_truth;
   if (from_ground_truth) std::cout << "NOTE: initialized from ground truth (benchmarking mode)\n";
@@ -139,6 +141,9 @@ Command registerRun(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--measurements", options->measurements,
                   "Write the learned front end's per-frame relative poses and masks (CSV)");
+  sub->add_option("--replay-measurements", options->replay_measurements,
+                  "hybrid-replay: recorded learned measurements (CSV of --measurements) fed instead of a network")
+      ->check(CLI::ExistingFile);
   return {sub, [options] { return runRun(*options); }};
 }
 

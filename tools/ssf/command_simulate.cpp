@@ -50,6 +50,7 @@ struct SimulateOptions {
   std::string times;       ///< KITTI frame times [s], one per line
   std::string camera;      ///< sensor.yaml of the camera (T_BS, intrinsics); default per real-motion kind
   std::size_t max_frames = 0;  ///< real motion: render only the first N frames (0 = all)
+  std::optional<int> threads;  ///< render threads per frame (0 = hardware concurrency); overrides YAML render.threads
 };
 
 /// config dir: $SSF_CONFIG_DIR, else the source tree's config/ this binary was built
@@ -87,6 +88,7 @@ simulator::SimulationConfig realMotionConfig(const SimulateOptions& o, simulator
                                            ? simulator::loadSimulationConfig(path)
                                            : simulator::defaultSimulationConfig(profile);
   if (o.seed) config.seed = *o.seed;
+  if (o.threads) config.render.threads = *o.threads;
   return config;
 }
 
@@ -186,6 +188,7 @@ int runSimulate(const SimulateOptions& o) {
                      "is " + simulator::toString(config.profile) + " but --profile asks for " + o.profile);
   }
   if (o.seed) config.seed = *o.seed;
+  if (o.threads) config.render.threads = *o.threads;
   if (o.duration_s) {
     if (!(*o.duration_s >= 0.5)) throw InputError("command line", 0, "--duration", "must be >= 0.5 s");
     config.duration_s = *o.duration_s;
@@ -229,6 +232,10 @@ Command registerSimulate(CLI::App& app) {
                   "Camera sensor.yaml (T_BS = camera->IMU, intrinsics) for --trajectory "
                   "(default config/simulator/euroc_cam0.yaml or kitti_cam0.yaml)");
   sub->add_option("--max-frames", options->max_frames, "With --trajectory: render only the first N frames");
+  sub->add_option("--threads", options->threads,
+                  "Render threads per frame (0 = all cores; default: the YAML's render.threads, 1); "
+                  "images are byte-identical for any count")
+      ->check(CLI::Range(0, 256));
   return {sub, [options] { return runSimulate(*options); }};
 }
 

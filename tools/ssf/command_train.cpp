@@ -1,5 +1,6 @@
 // `ssf train --config FILE --data DIR... --val DIR... --out MODEL [--variant vo|direct|soft|hard]
-//   [--epochs N] [--seed N] [--resume CKPT] [--device cpu|cuda] [--threads N] [--max-frames N]`:
+//   [--epochs N] [--seed N] [--resume CKPT] [--device cpu|cuda] [--threads N] [--max-frames N]
+//   [--encoder ENCODER.pt]`:
 // trains the selective-fusion network (learned/) on EuRoC ASL folders with ground
 // truth, validating on held-out folders each epoch. Writes MODEL (best on validation),
 // MODEL.ckpt (resume), MODEL.curve.csv and MODEL.curve.png (loss curves, when gnuplot
@@ -37,6 +38,7 @@ struct TrainOptions {
   std::optional<int> threads;             ///< overrides training.threads
   std::optional<int> max_frames;          ///< overrides training.max_frames_per_sequence
   std::string resume;                     ///< MODEL.ckpt of an earlier run
+  std::string encoder;                    ///< pretrained visual encoder (ssf pretrain-flow)
   std::string device = "cpu";
 };
 
@@ -94,6 +96,7 @@ int runTrain(const TrainOptions& o) {
   for (const auto& v : o.val) request.val_data.emplace_back(v);
   request.output = o.out;
   if (!o.resume.empty()) request.resume = std::filesystem::path(o.resume);
+  if (!o.encoder.empty()) request.encoder = std::filesystem::path(o.encoder);
   request.device = o.device;
   std::cout << "# config: " << config_path.string() << "\n# effective network config\n"
             << learned::toYaml(request.config);
@@ -132,6 +135,8 @@ Command registerTrain(CLI::App& app) {
   sub->add_option("--threads", options->threads, "Torch threads (overrides the config)");
   sub->add_option("--max-frames", options->max_frames, "Use only the first N frames of each sequence");
   sub->add_option("--resume", options->resume, "Continue from MODEL.ckpt of an earlier run");
+  sub->add_option("--encoder", options->encoder,
+                  "Start the visual encoder from a pretrained encoder file (ssf pretrain-flow)");
   sub->add_option("--device", options->device, "cpu | cuda")->check(CLI::IsMember({"cpu", "cuda"}));
   return {sub, [options] { return runTrain(*options); }};
 }

@@ -21,5 +21,6 @@ Command registerRun(CLI::App& app);
 Command registerMasks(CLI::App& app);
 Command registerCompare(CLI::App& app);
 Command registerTrain(CLI::App& app);  ///< only built with SSF_HAVE_TORCH
+Command registerPretrainFlow(CLI::App& app);  ///< only built with SSF_HAVE_TORCH
 
 }  // namespace ssf::cli

@@ -32,7 +32,9 @@ std::string runKey(const Experiment& experiment, const PreparedDataset& dataset,
   hash.add("run-v1").add(build_identity).add(dataset.key);
   hash.add(run.degradation ? toYaml(*run.degradation) : "clean");
   hash.add(request.name);
-  for (const std::string* file : {&request.model, &request.estimator_config, &request.frontend_config}) {
+  // The shipped weights count by content too: retrained models must not reuse old runs.
+  const std::string model = request.model.empty() ? defaultModelFile(request.name) : request.model;
+  for (const std::string* file : {&model, &request.estimator_config, &request.frontend_config}) {
     if (file->empty()) {
       hash.add("<default>");
     } else {

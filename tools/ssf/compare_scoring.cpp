@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "compare_baselines.h"
 #include "ssf/datasets/trajectory.h"
 #include "ssf/evaluation/evaluate.h"
 #include "ssf/evaluation/mask_analysis.h"
@@ -46,6 +47,9 @@ report::ComparisonRun scoreRun(const RunSpec& run, const RunRecord& record, cons
     evaluation::EvaluationOptions options = experiment.evaluation;
     options.association.estimate_time_offset_s = nsToSeconds(td);
     const evaluation::EvaluationResult result = evaluation::evaluate(ground_truth, estimate, options, labels);
+    // The paper's per-frame table at the camera frame times, missing frames counted.
+    out.frame_errors = evaluation::frameRelativeErrors(ground_truth, estimate, cameraFrameTimes(sequence),
+                                                       frameErrorOptions(experiment, sequence)).summary;
 
     const evaluation::Metric* f2f = result.find("frame_to_frame");
     const evaluation::Metric* ate = result.find("ate");

@@ -9,6 +9,8 @@
 #include "ssf/estimator/msckf_estimator.h"
 #include "ssf/estimator/optimizer/sliding_window_config.h"
 #include "ssf/estimator/optimizer/sliding_window_estimator.h"
+#include "ssf/estimator/optimizer/replayed_relative_pose_source.h"
+#include "ssf/evaluation/relative_pose_csv.h"
 #include "ssf/frontends/klt_observation_source.h"
 #include "ssf/frontends/tracker_config.h"
 #include "ssf/frontends/tracker_factory.h"
@@ -111,6 +113,33 @@ EstimatorBundle makeOptimizerClassical(const EstimatorRequest& request, const Se
       slidingWindowOptionsFor(request, sequence, optimizer::SlidingWindowMode::kClassical), nullptr,
       [source](const FrameInput& frame) { return (*source)(frame); });
   addFrontendStats(source, bundle);
+  return bundle;
+}
+
+/// hybrid-replay: the hybrid sliding window fed recorded learned measurements
+/// (`ssf run -e hybrid-soft --measurements M.csv`) instead of a network: torch-free
+/// re-runs and tuning of the hybrid on exactly what the network said.
+EstimatorBundle makeHybridReplay(const EstimatorRequest& request, const Sequence& sequence) {
+  if (request.replay_measurements.empty()) {
+    throw InputError("", 0, "--replay-measurements", "hybrid-replay needs the recorded measurements CSV");
+  }
+  auto source = std::make_shared<optimizer::ReplayedRelativePoseSource>(
+      optimizer::markPredictedVariances(evaluation::readRelativePoseCsv(request.replay_measurements)));
+  auto estimator = std::make_unique<optimizer::SlidingWindowEstimator>(
+      slidingWindowOptionsFor(request, sequence, optimizer::SlidingWindowMode::kHybrid), source);
+  const optimizer::SlidingWindowEstimator* window = estimator.get();
+  EstimatorBundle bundle;
+  bundle.estimator = std::move(estimator);
+  const std::string file = request.replay_measurements;
+  bundle.add_diagnostics = [source, window, file](nlohmann::json& j) {
+    j["learned"] = {{"replayed_from", file}, {"measurements", window->learnedMeasurements().size()},
+                    {"unmatched_frames", source->unmatched()}};
+  };
+  bundle.measurement_rows = [window] {
+    std::vector<std::string> rows = {relativePoseCsvHeader()};
+    for (const RelativePoseMeasurement& m : window->learnedMeasurements()) rows.push_back(toCsvRow(m));
+    return rows;
+  };
   return bundle;
 }
 
@@ -263,11 +292,26 @@ EstimatorBundle makeHybrid(const EstimatorRequest& request, const Sequence& sequ
 
 }  // namespace
 
+std::string defaultModelFile(const std::string& estimator_name) {
+#ifdef SSF_HAVE_TORCH
+  for (const char* variant : {"vo", "direct", "soft", "hard"}) {
+    if (estimator_name == std::string("neural-") + variant || estimator_name == std::string("hybrid-") + variant) {
+      return defaultModelPath(variant).string();
+    }
+  }
+  if (estimator_name == "optimizer-full" || estimator_name == "msckf-learned") return defaultModelPath("soft").string();
+#else
+  (void)estimator_name;
+#endif
+  return "";
+}
+
 const std::vector<std::string>& estimatorNames() {
   static const std::vector<std::string> names = {
       "msckf",
       "imu-dead-reckoning",
       "optimizer-classical",
+      "hybrid-replay",
 #ifdef SSF_HAVE_TORCH
       "hybrid-direct",
       "hybrid-soft",
@@ -288,6 +332,7 @@ EstimatorBundle makeEstimator(const EstimatorRequest& request, const Sequence& s
   if (request.name == "imu-dead-reckoning") return makeDeadReckoning(sequence);
   if (request.name == "msckf") return makeMsckf(request, sequence);
   if (request.name == "optimizer-classical") return makeOptimizerClassical(request, sequence);
+  if (request.name == "hybrid-replay") return makeHybridReplay(request, sequence);
 #ifdef SSF_HAVE_TORCH
   for (const char* variant : {"direct", "soft", "hard"}) {
     if (request.name == std::string("hybrid-") + variant) {

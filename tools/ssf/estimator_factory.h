@@ -19,6 +19,7 @@ struct EstimatorRequest {
   std::string frontend_config;   ///< feature tracker YAML; empty = built-in defaults
   std::string model;             ///< learned model file; empty = the shipped default for the name
   std::string estimator_config;  ///< estimator YAML (optimizer, MSCKF options); empty = defaults
+  std::string replay_measurements;  ///< hybrid-replay: recorded learned measurements CSV (`ssf run --measurements`)
   bool verbose = true;           ///< print effective configs to stdout
 };
 
@@ -34,6 +35,10 @@ struct EstimatorBundle {
 
 /// Every name makeEstimator() accepts, in the order help texts list them.
 const std::vector<std::string>& estimatorNames();
+
+/// The shipped model file an estimator loads when no --model is given (neural-*,
+/// hybrid-*, optimizer-full, msckf-learned); empty for the others and without torch.
+std::string defaultModelFile(const std::string& estimator_name);
 
 /// Throws InputError for an unknown name or a bad config/model file.
 EstimatorBundle makeEstimator(const EstimatorRequest& request, const Sequence& sequence);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       ssf::cli::registerCompare(app),
 #ifdef SSF_HAVE_TORCH
       ssf::cli::registerTrain(app),  // learned/ (libtorch)
+      ssf::cli::registerPretrainFlow(app),  // learned/ flow pretraining (libtorch)
 #endif
 
   };

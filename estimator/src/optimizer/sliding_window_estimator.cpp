@@ -15,11 +15,13 @@
 #include "ssf/estimator/optimizer/imu_factor.h"
 #include "ssf/estimator/optimizer/imu_preintegration.h"
 #include "ssf/estimator/optimizer/learned_residual_weighting.h"
+#include "ssf/estimator/optimizer/learned_rotation_consistency.h"
 #include "ssf/estimator/optimizer/marginalization.h"
 #include "ssf/estimator/optimizer/pose_manifold.h"
 #include "ssf/estimator/optimizer/relative_pose_factor.h"
 #include "ssf/estimator/optimizer/reprojection_factor.h"
 #include "ssf/estimator/optimizer/robust_loss.h"
+#include "ssf/estimator/so3.h"
 #include "ssf/estimator/triangulation.h"
 
 namespace ssf::optimizer {
@@ -39,6 +41,7 @@ struct SlidingWindowEstimator::WindowFrame {
   bool imu_gap = false;
   bool imu_gated = false;   ///< the IMU factor failed its chi-square test (imu_loss scales it down)
   std::optional<RelativePoseMeasurement> learned;   ///< T_{B(prev) B(this)}
+  std::optional<Eigen::Vector3d> learned_rotation_floor;   ///< [rad²] from the gyro check; nullopt: none yet
   Eigen::Vector3d p_predicted = Eigen::Vector3d::Zero();   ///< IMU prediction of the position, before the solve
 
   SE3 T_W_B() const {
@@ -100,6 +103,10 @@ SlidingWindowEstimator::SlidingWindowEstimator(SlidingWindowOptions options, std
       pose_manifold_(std::make_unique<PoseManifold>()) {
   validate(options_);
   learned_loss_ = makeLossFunction(options_.learned.loss);
+  if (options_.learned.rotation_consistency_frames > 0) {
+    rotation_consistency_ = std::make_unique<LearnedRotationConsistency>(options_.learned.rotation_consistency_frames,
+                                                                         options_.learned.rotation_consistency_min_samples);
+  }
   visual_loss_ = makeLossFunction(options_.visual.loss);
 }
 
@@ -335,6 +342,24 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
   if (frame.learned && frame.learned->t_prev_ns == prev.t_cam_ns && frame.learned->T_prev_curr.translation().allFinite() &&
       frame.learned->T_prev_curr.rotation().coeffs().allFinite()) {
     next->learned = frame.learned;
+    if (rotation_consistency_) {
+      // Only a complete IMU window measures the network's error; the floor applies to every pair.
+      if (!next->imu_gap && !next->learned->imu_missing) {
+        rotation_consistency_->add(
+            so3::log(next->preintegration->deltaRotation().conjugate() * next->learned->T_prev_curr.rotation()));
+      }
+      next->learned_rotation_floor = rotation_consistency_->varianceFloor();
+    }
+    if (options_.learned.outlier_confidence > 0.0 && !next->imu_gap && !next->learned->imu_missing) {
+      if (learnedConsistentWithImu(prev, *next) ||
+          consecutive_learned_rejections_ >= options_.learned.outlier_max_consecutive) {
+        consecutive_learned_rejections_ = 0;
+      } else {
+        ++consecutive_learned_rejections_;
+        ++stats_.learned_rejected;
+        next->learned.reset();
+      }
+    }
   }
   const bool finite_prediction = Eigen::Map<const Eigen::VectorXd>(next->pose.data(), kPoseSize).allFinite() &&
                                  Eigen::Map<const Eigen::VectorXd>(next->speed_bias.data(), kSpeedBiasSize).allFinite();
@@ -351,6 +376,12 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
   try {
     SolveResult result = solve(residuals, owned_costs);
     if (usesVisual() && options_.visual.chi2_gating && result.features > 0 && !checkState() && gateVisual()) {
+      residuals.clear();
+      owned_costs.clear();
+      result = solve(residuals, owned_costs);
+      ++stats_.resolves;
+    } else if (!usesVisual() && !checkState() && gateImu()) {
+      // Hybrid: the learned poses contradict an IMU window (its images cannot).
       residuals.clear();
       owned_costs.clear();
       result = solve(residuals, owned_costs);
@@ -373,6 +404,28 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
     stats_.marginalization_ms += elapsedMs(start);
   }
   recordPose(frame);
+}
+
+Vector6d SlidingWindowEstimator::learnedVariance(const WindowFrame& frame) const {
+  Vector6d variance = effectiveLearnedVariance(*frame.learned, options_.learned);
+  if (frame.learned_rotation_floor) variance.tail<3>() = variance.tail<3>().cwiseMax(*frame.learned_rotation_floor);
+  return variance;
+}
+
+bool SlidingWindowEstimator::learnedConsistentWithImu(const WindowFrame& prev, const WindowFrame& frame) const {
+  // Residual of the learned factor at the prediction, in the factor's own tangent order.
+  const SE3 T_i_j_predicted = prev.T_W_B().inverse() * frame.T_W_B();
+  const Vector6d error = (frame.learned->T_prev_curr.inverse() * T_i_j_predicted).log();
+  const auto& cov = frame.preintegration->covariance();
+  const double dt = frame.preintegration->deltaTime();
+  Vector6d variance = learnedVariance(frame);
+  for (int a = 0; a < 3; ++a) {
+    variance[a] += cov(PreintegrationIndex::kPosition + a, PreintegrationIndex::kPosition + a) +
+                   std::pow(options_.learned.outlier_velocity_std_mps * dt, 2);
+    variance[3 + a] += cov(PreintegrationIndex::kRotation + a, PreintegrationIndex::kRotation + a);
+  }
+  const double chi2 = (error.array().square() / variance.array()).sum();
+  return std::isfinite(chi2) && chi2 <= chiSquareQuantile(options_.learned.outlier_confidence, 6);
 }
 
 bool SlidingWindowEstimator::triangulateTrack(Track& track) {
@@ -424,7 +477,12 @@ SlidingWindowEstimator::SolveResult SlidingWindowEstimator::solve(
     add(frame.imu_factor.get(), frame.imu_loss.get(),
         {prev.pose.data(), prev.speed_bias.data(), frame.pose.data(), frame.speed_bias.data()});
     if (frame.learned) {
-      const Vector6d variance = effectiveLearnedVariance(*frame.learned, options_.learned);
+      const Vector6d variance = learnedVariance(frame);
+      {
+        const Eigen::Vector3d predicted = effectiveLearnedVariance(*frame.learned, options_.learned).tail<3>();
+        if ((variance.tail<3>().array() > predicted.array()).any()) ++stats_.rotation_floored;
+        stats_.rotation_inflation_log += (variance.tail<3>().array() / predicted.array()).log().mean();
+      }
       owned_costs.push_back(std::make_unique<RelativePoseFactor>(frame.learned->T_prev_curr,
                                                                  RelativePoseFactor::sqrtInformationFromVariance(variance)));
       add(owned_costs.back().get(), learned_loss_.get(), {prev.pose.data(), frame.pose.data()});
@@ -502,6 +560,40 @@ SlidingWindowEstimator::SolveResult SlidingWindowEstimator::solve(
   return {summary.final_cost, summary.num_residuals, features};
 }
 
+bool SlidingWindowEstimator::gateImu() {
+  bool removed = false;
+  // IMU windows the other factors contradict (misaligned, shifted, a burst of bias or noise):
+  // down-weighted like a bridged hole.
+  if (options_.imu_gate_ratio > 0.0 && window_.size() >= 5) {
+    std::vector<std::pair<std::size_t, double>> chi2;   // (window index, whitened r²)
+    for (std::size_t k = 1; k < window_.size(); ++k) {
+      const WindowFrame& prev = *window_[k - 1];
+      const WindowFrame& frame = *window_[k];
+      if (frame.imu_gap || frame.imu_gated || !frame.imu_factor) continue;
+      const double* params[] = {prev.pose.data(), prev.speed_bias.data(), frame.pose.data(), frame.speed_bias.data()};
+      Eigen::Matrix<double, 15, 1> r;
+      chi2.emplace_back(k, frame.imu_factor->Evaluate(params, r.data(), nullptr) && r.allFinite()
+                               ? r.squaredNorm() : std::numeric_limits<double>::infinity());
+    }
+    if (chi2.size() >= 4) {
+      std::vector<double> values;
+      for (const auto& entry : chi2) values.push_back(entry.second);
+      std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
+      const double median = values[values.size() / 2];
+      for (const auto& [k, value] : chi2) {
+        if (!(value <= options_.imu_gate_ratio * median)) {
+          WindowFrame& frame = *window_[k];
+          frame.imu_gated = true;
+          frame.imu_loss = std::make_unique<ceres::ScaledLoss>(nullptr, options_.imu_gap_information_scale, ceres::TAKE_OWNERSHIP);
+          ++stats_.gated_imu;
+          removed = true;
+        }
+      }
+    }
+  }
+  return removed;
+}
+
 bool SlidingWindowEstimator::gateVisual() {
   const std::uint64_t front_id = window_.front()->id;
   const double noise = options_.visual.pixel_noise_px / options_.visual.focal_length_px;
@@ -539,35 +631,7 @@ bool SlidingWindowEstimator::gateVisual() {
       dropped_frames.insert(frame_id);
     }
   }
-  bool removed = false;
-  // IMU windows the images contradict (misaligned, shifted): down-weighted like a bridged hole.
-  if (options_.imu_gate_ratio > 0.0 && window_.size() >= 5) {
-    std::vector<std::pair<std::size_t, double>> chi2;   // (window index, whitened r²)
-    for (std::size_t k = 1; k < window_.size(); ++k) {
-      const WindowFrame& prev = *window_[k - 1];
-      const WindowFrame& frame = *window_[k];
-      if (frame.imu_gap || frame.imu_gated || !frame.imu_factor) continue;
-      const double* params[] = {prev.pose.data(), prev.speed_bias.data(), frame.pose.data(), frame.speed_bias.data()};
-      Eigen::Matrix<double, 15, 1> r;
-      chi2.emplace_back(k, frame.imu_factor->Evaluate(params, r.data(), nullptr) && r.allFinite()
-                               ? r.squaredNorm() : std::numeric_limits<double>::infinity());
-    }
-    if (chi2.size() >= 4) {
-      std::vector<double> values;
-      for (const auto& entry : chi2) values.push_back(entry.second);
-      std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
-      const double median = values[values.size() / 2];
-      for (const auto& [k, value] : chi2) {
-        if (!(value <= options_.imu_gate_ratio * median)) {
-          WindowFrame& frame = *window_[k];
-          frame.imu_gated = true;
-          frame.imu_loss = std::make_unique<ceres::ScaledLoss>(nullptr, options_.imu_gap_information_scale, ceres::TAKE_OWNERSHIP);
-          ++stats_.gated_imu;
-          removed = true;
-        }
-      }
-    }
-  }
+  bool removed = gateImu();
   for (const TrackChi2& entry : gated) {
     double chi2 = 0.0;
     int views = 0;
@@ -819,6 +883,12 @@ EstimatorDiagnostics SlidingWindowEstimator::diagnostics() const {
   d.counters["gated_imu_windows"] = static_cast<double>(stats_.gated_imu);
   d.counters["gating_resolves"] = static_cast<double>(stats_.resolves);
   d.counters["failures"] = static_cast<double>(diagnostics_.failures.size());
+  d.counters["learned_rotation_floored"] = static_cast<double>(stats_.rotation_floored);
+  d.counters["learned_rejected"] = static_cast<double>(stats_.learned_rejected);
+  if (stats_.learned_factors > 0) {
+    d.counters["learned_rotation_mean_inflation"] =
+        std::exp(stats_.rotation_inflation_log / static_cast<double>(stats_.learned_factors));
+  }
   d.counters["window_size"] = static_cast<double>(options_.window_size);
   if (stats_.frontend_calls > 0) d.timings_ms["frontend"] = stats_.frontend_ms / static_cast<double>(stats_.frontend_calls);
   if (stats_.learned_calls > 0) d.timings_ms["learned"] = stats_.learned_ms / static_cast<double>(stats_.learned_calls);

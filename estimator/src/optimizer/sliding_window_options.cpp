@@ -26,6 +26,11 @@ std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
   if (!(l.gate_min_weight > 0.0 && l.gate_min_weight <= 1.0)) return fail("learned.gate_min_weight", "must be in (0, 1]");
   if (!(l.gate_exponent > 0.0)) return fail("learned.gate_exponent", "must be > 0");
   if (!(l.loss.scale > 0.0)) return fail("learned.loss_scale", "must be > 0");
+  if (l.rotation_consistency_frames < 0) return fail("learned.rotation_consistency_frames", "must be >= 0");
+  if (l.rotation_consistency_min_samples < 1) return fail("learned.rotation_consistency_min_samples", "must be >= 1");
+  if (!(l.outlier_confidence >= 0.0 && l.outlier_confidence < 1.0)) return fail("learned.outlier_confidence", "must be in [0, 1)");
+  if (!(l.outlier_velocity_std_mps > 0.0)) return fail("learned.outlier_velocity_std_mps", "must be > 0");
+  if (l.outlier_max_consecutive < 0) return fail("learned.outlier_max_consecutive", "must be >= 0");
   const VisualResidualOptions& v = o.visual;
   if (!(v.pixel_noise_px > 0.0)) return fail("visual.pixel_noise_px", "must be > 0");
   if (!(v.focal_length_px > 0.0)) return fail("visual.focal_length_px", "must be > 0");

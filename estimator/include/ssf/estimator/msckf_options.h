@@ -51,7 +51,11 @@ struct MsckfOptions {
   int max_clones = 11;                 ///< sliding-window size (cloned poses) [-]
   int max_features_per_update = 60;    ///< features used per update, longest tracks first [-]
   int min_track_length = 3;            ///< observations a track needs to be used [-]
-  double pixel_noise_px = 1.0;         ///< feature measurement std [px]
+  /// Feature measurement std [px]. 0.7 with the KLT front end's affine anchor refinement
+  /// (its track error against ground truth at 256x128: median 0.10 px at 10 frames of age,
+  /// p90 0.36 px); measured (60 s 256x128 seed 1, ground-truth start, t_rel posyaw):
+  /// MAV 0.77 -> 0.71 %, car 1.13 -> 0.95 % against 1.0 px.
+  double pixel_noise_px = 0.7;
   double focal_length_px = 460.0;      ///< converts pixel noise to normalized coordinates [px]
   bool chi2_gating = true;             ///< reject features whose projected residual fails the chi-square test
   double chi2_confidence = 0.95;       ///< gate quantile [-]

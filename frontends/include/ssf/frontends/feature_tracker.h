@@ -32,6 +32,8 @@ struct TrackingStats {
   int lost_flow = 0;         ///< optical flow failed or the point left the image [features]
   int rejected_fb = 0;       ///< dropped by the forward-backward check [features]
   int rejected_ransac = 0;   ///< dropped as epipolar outliers [features]
+  int rejected_anchor = 0;   ///< dropped because the anchor-patch refinement failed or moved too far [features]
+  int reanchored = 0;        ///< kept at the frame-to-frame position and re-anchored there after a failed refinement [features]
 };
 
 struct TrackedFrame {

@@ -38,6 +38,22 @@ struct KltOptions {
   double lk_epsilon_px = 0.01;     ///< stop iterating once the update is below this [px], > 0
   double lk_min_eigenvalue = 1e-4; ///< reject points whose window min eigenvalue / window area is below this (OpenCV minEigThreshold) [-], >= 0
 
+  // Anchor refinement: frame-to-frame LK adds a small error at every step, so a track's
+  // error is a random walk (strongly correlated from frame to frame, which the MSCKF
+  // treats as white noise). Each track keeps an anchor: the frame it was detected in (or
+  // last re-anchored in) and its position there; after the frame-to-frame flow, LK is run
+  // again from the anchor's patch, started at the frame-to-frame result, so the error no
+  // longer accumulates between re-anchorings.
+  bool anchor_refinement = true;          ///< refine every carried track against its anchor patch
+  int anchor_max_age_frames = 10;         ///< re-anchor a track at its refined position once its anchor is this many tracked frames old [frames], >= 1; also the number of frame pyramids kept
+  double anchor_max_correction_px = 1.0;  ///< drop the track when the refinement moves it further than this from the frame-to-frame result [px], > 0
+  int anchor_pyramid_levels = 1;          ///< pyramid levels above the full image the translation-only refinement searches [-], 0..8
+  bool anchor_affine = true;              ///< refine with an affine patch warp (affine_refinement.h) instead of translation-only LK:
+                                          ///< the patch scales and shears as the camera moves, which biases translation-only LK
+  bool anchor_reanchor_on_failure = false;  ///< where the refinement fails, keep the frame-to-frame position and re-anchor there instead of dropping the track
+                                            ///< (measured 60 s 256x128: dropping gives MAV 0.77 % vs 1.21 %, car 1.13 % vs 2.31 %)
+  double anchor_max_deformation = 0.5;    ///< affine refinement: drop the track when |A - I| exceeds this (max abs entry) [-], > 0
+
   // Outlier rejection.
   bool forward_backward_check = true;   ///< track back from the new frame and compare
   double fb_threshold_px = 0.5;         ///< max forward-backward round-trip error [px], > 0

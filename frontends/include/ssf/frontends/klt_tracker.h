@@ -6,12 +6,20 @@
 // Per frame: (1) optional equalization, (2) one pyramid, reused for the backward check
 // and the next frame, (3) LK of the previous frame's features, dropping failures,
 // points within border_px of the edge and round trips over fb_threshold_px,
+// (3b) anchor refinement: LK again from each track's anchor patch (the frame it was
+// detected or last re-anchored in), started at the frame-to-frame result; tracks it
+// moves by more than anchor_max_correction_px are dropped,
 // (4) RANSAC on the survivors, (5) new corners, only in grid cells that lack features
 // and away from the features kept, up to max_features.
+#include <cstdint>
+#include <deque>
+#include <utility>
+
 #include <opencv2/core/mat.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "ssf/estimator/camera.h"
+#include "ssf/frontends/affine_refinement.h"
 #include "ssf/frontends/feature_tracker.h"
 #include "ssf/frontends/klt_options.h"
 #include "ssf/frontends/pyramidal_flow.h"
@@ -32,8 +40,23 @@ class KltTracker final : public FeatureTracker {
  private:
   cv::Mat preprocess(const cv::Mat& gray) const;
   void checkFrame(TimestampNs t_ns, const cv::Mat& gray) const;
-  /// Carries the previous features into `frame` (steps 3 and 4).
-  void continueTracks(const FlowPyramid& pyramid, TrackedFrame& frame) const;
+  /// Where a track's patch is taken from for the anchor refinement.
+  struct TrackAnchor {
+    std::uint64_t frame = 0;  ///< frame_index_ of the anchor frame
+    cv::Point2f uv;           ///< the track's position there [px]
+    Eigen::Matrix2d A = Eigen::Matrix2d::Identity();  ///< last affine patch deformation (anchor_affine)
+  };
+
+  /// Carries the previous features into `frame` (steps 3, 3b and 4), with their anchors.
+  void continueTracks(const FlowPyramid& pyramid, TrackedFrame& frame, std::vector<TrackAnchor>& anchors) const;
+  /// Step 3b on the previous features `kept` (indices) whose frame-to-frame positions are
+  /// `points` (refined in place); returns the indices of `kept` that pass.
+  /// `deformations` gets the affine patch deformation of each kept track, `reanchor` 1
+  /// where the refinement failed and the track is kept at its frame-to-frame position.
+  std::vector<std::size_t> refineAgainstAnchors(const FlowPyramid& pyramid, const std::vector<std::size_t>& kept,
+                                                std::vector<cv::Point2f>& points, std::vector<Eigen::Matrix2d>& deformations,
+                                                std::vector<unsigned char>& reanchor, TrackingStats& stats) const;
+  const FlowPyramid* anchorPyramid(std::uint64_t frame) const;
   /// Adds new features to `frame` (step 5).
   void detectNew(const cv::Mat& image, TrackedFrame& frame);
   TrackedFeature makeFeature(TrackId id, const cv::Point2f& uv, TimestampNs first_t_ns, int length) const;
@@ -46,6 +69,10 @@ class KltTracker final : public FeatureTracker {
   TimestampNs previous_t_ns_ = 0;
   FlowPyramid previous_pyramid_;
   std::vector<TrackedFeature> previous_features_;
+  std::vector<TrackAnchor> previous_anchors_;  ///< aligned with previous_features_
+  /// Pyramids of the frames that anchors refer to, oldest first (at most anchor_max_age_frames + 1).
+  std::deque<std::pair<std::uint64_t, FlowPyramid>> anchor_pyramids_;
+  std::uint64_t frame_index_ = 0;  ///< frames tracked so far
   TrackId next_id_ = 0;
 };
 

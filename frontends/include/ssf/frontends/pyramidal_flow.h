@@ -26,6 +26,13 @@ struct FlowResult {
 FlowResult trackPyramidalLk(const FlowPyramid& from, const FlowPyramid& to, const std::vector<cv::Point2f>& points,
                             const KltOptions& options);
 
+/// Lucas-Kanade of `from_points` (in `from`) into `to`, starting at `guesses` instead of at
+/// the same coordinates, on pyramid levels 0..`levels` only (0: the full image alone: the
+/// guess must be within about lk_window_px / 4 of the match). For refining a match made
+/// elsewhere, e.g. against an older frame's patch (klt_tracker.h, anchor refinement).
+FlowResult refinePyramidalLk(const FlowPyramid& from, const FlowPyramid& to, const std::vector<cv::Point2f>& from_points,
+                             const std::vector<cv::Point2f>& guesses, int levels, const KltOptions& options);
+
 /// Round-trip error of each match prev_points[i] -> cur_points[i]: cur_points are tracked
 /// back into `prev` (starting at cur_points) and compared with prev_points. +infinity
 /// where the backward flow fails. [px]

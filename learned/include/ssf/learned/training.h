@@ -23,6 +23,9 @@ struct TrainRequest {
   std::vector<std::filesystem::path> val_data;    ///< held-out folders (other seeds / worlds)
   std::filesystem::path output;                   ///< best model file
   std::optional<std::filesystem::path> resume;    ///< a <output>.ckpt from an earlier run
+  /// A pretrained visual encoder (`ssf pretrain-flow`) to start from; ignored on resume
+  /// (the checkpoint holds the weights).
+  std::optional<std::filesystem::path> encoder;
   std::string device = "cpu";                     ///< cpu | cuda
   std::function<void(const std::string&)> log;    ///< one line per event (loading, epochs)
   std::function<void(std::size_t done, std::size_t total)> progress;  ///< training steps

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "ssf/evaluation/frame_relative_error.h"
 #include "ssf/evaluation/mask_analysis.h"
 
 namespace ssf::report {
@@ -33,6 +34,7 @@ struct ComparisonCondition {
 struct ComparisonEstimator {
   std::string label;
   std::string family;       ///< "classical", "learned" or "hybrid"
+  std::string name = {};    ///< registered estimator name (e.g. "neural-vo"); empty = unknown
 };
 
 /// What one run's figures need (kept for the first seed of each cell only).
@@ -62,6 +64,20 @@ struct ComparisonRun {
   /// Degradation group ("clean", "occlusion", ...) -> (t MAE [m], r MAE [deg]).
   std::map<std::string, std::pair<double, double>> by_label;
   std::optional<RunFigureData> figures;
+  /// The paper's per-frame relative pose error at the camera frame times, missing
+  /// frames counted (evaluation/frame_relative_error.h); set whenever the trajectory
+  /// was evaluated, also when the failure criteria then failed the run.
+  std::optional<evaluation::FrameRelativeErrorSummary> frame_errors;
+};
+
+/// A baseline computed from the (degraded) dataset itself, no estimator
+/// (evaluation/frame_baselines.h), on one dataset x condition x seed.
+struct ComparisonBaseline {
+  std::size_t dataset = 0;     ///< index into ComparisonInput::datasets
+  std::size_t condition = 0;   ///< index into conditions
+  std::uint64_t seed = 0;      ///< degradation seed (clean conditions: the first seed)
+  std::string name;            ///< "constant velocity (oracle)", "gyro integration"
+  evaluation::FrameRelativeErrorSummary errors;
 };
 
 struct ComparisonInput {
@@ -73,6 +89,7 @@ struct ComparisonInput {
   std::vector<std::pair<std::string, std::string>> skipped_estimators;  ///< (name, why)
   std::vector<std::pair<std::string, std::string>> skipped_datasets;    ///< (name, why)
   std::vector<ComparisonRun> runs;
+  std::vector<ComparisonBaseline> baselines;  ///< per-frame baselines (empty: the per-frame table shows estimators only)
 };
 
 /// "classical" (msckf, imu-dead-reckoning, optimizer-classical), "hybrid" (hybrid-*,

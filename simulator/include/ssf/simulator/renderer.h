@@ -5,7 +5,8 @@
 // directional light plus ambient, haze towards the sky, an exposure gain that may vary
 // over time, gamma, and per-pixel sensor noise. Every pixel is a pure function of the
 // world, pose, time and frame index: the result never depends on evaluation order or on
-// the number of threads.
+// the number of threads (RenderOptions::threads splits a frame's rows across threads;
+// the image is byte-identical for any count, tests/simulator/parallel_render_test.cpp).
 //
 // Frames: C camera (x right, y down, z forward); T_W_C maps camera points to the world.
 // Pixels: centre of the top-left pixel at (0, 0), as ssf::CameraModel.
@@ -36,7 +37,14 @@ struct RenderOptions {
   double gamma = 1.6;              ///< display gamma (DN = 255 (gain radiance)^(1/gamma))
   double pixel_noise_std = 0.8;    ///< Gaussian sensor noise [DN]
   std::uint64_t seed = 1;          ///< pixel noise and exposure phase
+  /// Threads that share each frame's rows [0, 256]; 0 = std::thread::hardware_concurrency().
+  /// Default 1: simulations are often run several at a time on shared machines, and a
+  /// caller that renders alone asks for more (`ssf simulate --threads N`, YAML render.threads).
+  int threads = 1;
 };
+
+/// RenderOptions::threads resolved: 0 -> hardware concurrency (at least 1).
+int effectiveRenderThreads(int threads);
 
 class Renderer {
  public:
@@ -47,6 +55,9 @@ class Renderer {
   /// 8-bit image (CV_8UC1, or CV_8UC3 BGR when `color`) seen from T_W_C at time t_s [s]
   /// (drives the exposure change); `frame_index` seeds the sensor noise.
   cv::Mat render(const SE3& T_W_C, double t_s, std::uint64_t frame_index, bool color = false) const;
+
+  /// Thread safety: render() and renderDepth() are const and may be called from several
+  /// threads at once (each call uses only its own scratch memory).
 
   /// Depth (z in the camera frame) of the surface seen through each pixel centre, CV_64F
   /// [m]; 0 where the ray sees the sky.
@@ -61,6 +72,9 @@ class Renderer {
   /// Linear radiance (gray or RGB) of a surface hit seen along `dir`.
   Eigen::Vector3d shadeHit(const RayHit& hit, const Eigen::Vector3d& dir, double footprint_per_m, bool color) const;
   double sky(const Eigen::Vector3d& dir) const;
+  /// Renders image rows [row_begin, row_end) of one frame into `image`.
+  void renderRows(const SE3& T_W_C, double gain, std::uint64_t noise_seed, bool color, int row_begin, int row_end,
+                  cv::Mat& image) const;
 
   const World& world_;
   CameraModel camera_;

@@ -22,10 +22,16 @@
 //    readings, its IMU factor keeping imu_gap_information_scale of its information; the
 //    learned factor of that interval is inflated by imu_missing_variance_scale when the
 //    network saw the missing window; non-finite, out-of-order or implausible samples are dropped;
+//  - learned rotations are calibrated against the gyroscope (LearnedResidualOptions::
+//    rotation_consistency_frames): their variance is at least what their disagreement
+//    with the preintegrated rotation shows, a drift counted as correlated;
+//  - a learned measurement that fails a chi-square test at the IMU prediction of its frame
+//    (LearnedResidualOptions::outlier_confidence) is left out;
 //  - visual gating after a first solve (VisualResidualOptions::chi2_gating): tracks failing
 //    the chi-square test are removed, frames most of whose observations fail lose their
 //    visual factors, IMU factors far above the window median (imu_gate_ratio) are down-weighted like a
-//    bridged hole, and the window is solved again;
+//    bridged hole, and the window is solved again; in hybrid mode the IMU gating alone (the
+//    learned poses expose a misaligned, shifted or biased IMU window);
 //  - a health check after each solve (FailureDetectionOptions): solver failure, non-finite
 //    state, implausible speed / bias / acceleration, the newest position jumping away from
 //    its IMU prediction, an exploding mean chi-square, or a run of frames whose features the
@@ -58,6 +64,7 @@ namespace ssf::optimizer {
 
 class ImuPreintegration;
 class ImuFactor;
+class LearnedRotationConsistency;
 class MarginalizationPrior;
 class PoseManifold;
 
@@ -118,6 +125,8 @@ class SlidingWindowEstimator final : public Estimator {
   SolveResult solve(std::vector<Residual>& residuals, std::vector<std::unique_ptr<ceres::CostFunction>>& owned_costs);
   /// Chi-square gating of tracks and frames after a solve; returns whether anything was removed.
   bool gateVisual();
+  /// Down-weights IMU factors far above the window median χ² (imu_gate_ratio); whether any was.
+  bool gateImu();
   std::optional<std::string> checkState() const;
   std::optional<std::string> checkSolve(const SolveResult& result, std::size_t observed_features);
   void rejectOutlierTracks();
@@ -127,6 +136,10 @@ class SlidingWindowEstimator final : public Estimator {
   void trimImuBuffer();
   ImuState frameState(const WindowFrame& frame) const;
   bool triangulateTrack(Track& track);
+  /// The variance a window frame's learned factor is whitened with (weighting + rotation floor).
+  Vector6d learnedVariance(const WindowFrame& frame) const;
+  /// Whether `frame`'s learned measurement passes the outlier test at its IMU prediction from `prev`.
+  bool learnedConsistentWithImu(const WindowFrame& prev, const WindowFrame& frame) const;
   void recordPose(const PendingFrame& frame);
 
   SlidingWindowOptions options_;
@@ -148,6 +161,8 @@ class SlidingWindowEstimator final : public Estimator {
   std::optional<ImuState> good_before_starvation_;  ///< last_good_ when the current starvation run began
   int starved_frames_ = 0;                           ///< current run of visually starved frames
   std::vector<RelativePoseMeasurement> learned_log_;
+  std::unique_ptr<LearnedRotationConsistency> rotation_consistency_;   ///< null when disabled
+  int consecutive_learned_rejections_ = 0;
 
   Trajectory trajectory_;
   EstimatorDiagnostics diagnostics_;
@@ -156,6 +171,10 @@ class SlidingWindowEstimator final : public Estimator {
     std::size_t imu_dropped = 0, outlier_tracks = 0, marginalizations = 0, marginalization_fallbacks = 0;
     std::size_t repropagations = 0, frames_skipped = 0;
     std::size_t gated_tracks = 0, gated_frames = 0, gated_imu = 0, resolves = 0;
+    std::size_t rotation_floored = 0;      ///< learned factors whose rotation variance the gyro check raised
+    std::size_t learned_rejected = 0;      ///< learned measurements left out as gross outliers
+    double rotation_inflation_log = 0.0;   ///< Σ log(σ²_used / σ²_predicted), mean over axes
+
     double frontend_ms = 0.0, learned_ms = 0.0, solve_ms = 0.0, marginalization_ms = 0.0;
     std::size_t frontend_calls = 0, learned_calls = 0;
   } stats_;

@@ -65,6 +65,32 @@ struct LearnedResidualOptions {
   double gate_min_weight = 0.1;                   ///< w_min [-] in (0, 1]
   double gate_exponent = 1.0;                     ///< γ [-] > 0
   RobustLossOptions loss{RobustLossKind::kHuber, 3.0};
+  /// Rotation calibrated against the gyroscope (learned_rotation_consistency.h). Why: the
+  /// gyroscope's rotation over a frame pair is ~100x more precise than a network's, so a
+  /// learned rotation adds little but gyro-bias information; a network's rotation errors
+  /// are correlated in time (a drift), and weighted as white noise with their predicted
+  /// variance they out-vote the gyro-bias prior: the bias follows the network's drift, the
+  /// attitude tilts, gravity leaks into the velocity and the position diverges
+  /// quadratically (measured: hybrid-soft on the simulated MAV, 157 m after 20 s clean,
+  /// Fail under `all`). Over the last H = rotation_consistency_frames pairs with a complete
+  /// IMU window, per axis, the disagreement d = Log(ΔR_imu⁻¹ ΔR_learned) gives
+  ///   σ²_rot >= s² + (H − 1) · drift²,  s² = median(d²)/0.455, drift² = max(0, median(d)² − s²·π/(2n))
+  /// (the white variance that carries as much information over H pairs as the correlated
+  /// errors do). A consistent, drift-free network keeps its weight. 0 disables [-].
+  int rotation_consistency_frames = 40;
+  int rotation_consistency_min_samples = 5;       ///< pairs before the floor applies [-] >= 1
+  /// Gross outliers: a measurement whose residual at the IMU prediction of the new frame
+  /// (from the previous frame's solved state) fails the χ²(6) test at `outlier_confidence`
+  /// is left out of the window. Covariance of the test: the weighted measurement variance
+  /// (after the floors and scales above) plus the prediction's, i.e. the preintegration
+  /// covariance and (outlier_velocity_std_mps · Δt)² per translation axis for the unknown
+  /// velocity error. Not tested when the IMU window was bridged or the network saw none
+  /// (the prediction is then the weaker side). After `outlier_max_consecutive` rejections
+  /// in a row the next measurement is taken: the state, not the network, may be wrong.
+  /// outlier_confidence 0 disables [-].
+  double outlier_confidence = 0.9999;
+  double outlier_velocity_std_mps = 0.5;          ///< [m/s] > 0
+  int outlier_max_consecutive = 3;                ///< [-] >= 0
 };
 
 struct VisualResidualOptions {
@@ -127,7 +153,12 @@ struct SlidingWindowOptions {
   double time_offset_s = 0.0;          ///< td, t_imu = t_cam + td (fixed) [s]
 
   double max_imu_gap_s = 0.03;         ///< a larger hole between IMU samples is a missing IMU window [s]
-  double imu_gap_information_scale = 0.01;  ///< the IMU factor bridging a hole keeps this share of its information [-]
+  /// The IMU factor bridging a hole keeps this share of its information [-]. Small because
+  /// interpolated readings across a 50 ms hole on an agile platform are off by ~1 m/s²
+  /// (tens of the factor's σ even at 0.01): measured on the simulated MAV under `all`, 0.01
+  /// let the bridged windows tilt the attitude (hybrid-soft 68 m off after 20 s from
+  /// missing_imu alone), 1e-4 keeps it within a few metres.
+  double imu_gap_information_scale = 1e-4;
   /// An IMU factor whose whitened χ² after the first solve exceeds this many times the median
   /// of the window's IMU factors is treated like a bridged hole (imu_gap_information_scale)
   /// from then on: a misaligned or shifted IMU window the images contradict (issue 9,

@@ -1,0 +1,212 @@
+// The hybrid sliding window against a bad network, on the feature-level simulation
+// through the runner (started from ground truth):
+//  - replaying recorded learned measurements (ReplayedRelativePoseSource, what
+//    `ssf run -e hybrid-replay` feeds) reproduces the recorded run: bit for bit from
+//    memory, to a few millimetres through the CSV of `ssf run --measurements`;
+//  - a network whose rotations drift (0.1 deg per pair about roll and pitch, as the
+//    shipped weights do on the simulated MAV) while it claims 0.05 deg, with gross
+//    outliers at a tiny claimed variance and two holes in the IMU stream: with the
+//    gyro consistency check and the outlier test the window stays near the truth and
+//    reports no failure; without the check (rotation_consistency_frames = 0) the same
+//    run drifts away.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "sliding_window_sim_run.h"
+#include "ssf/estimator/optimizer/learned_rotation_consistency.h"
+#include "ssf/estimator/optimizer/replayed_relative_pose_source.h"
+#include "ssf/evaluation/relative_pose_csv.h"
+#include "test_data.h"
+
+namespace ssf::optimizer {
+namespace {
+
+using test::FeatureSimOptions;
+using test::FeatureSimulation;
+using test::TrajectoryErrors;
+
+/// The true relative poses made bad in the ways a network is bad: a rotation drift per
+/// pair about body x and y, and every `outlier_every`-th pair a gross error, while the
+/// claimed variance stays small. Seeded white noise of the claimed size on top.
+class BadNetworkSource final : public RelativePoseSource {
+ public:
+  BadNetworkSource(const FeatureSimulation& sim, double drift_rad, int outlier_every, std::uint64_t seed)
+      : inner_(sim, claimedVariance(), seed), drift_rad_(drift_rad), outlier_every_(outlier_every) {}
+
+  static Vector6d claimedVariance() {
+    Vector6d v;
+    v << Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(std::pow(0.05 * M_PI / 180.0, 2));
+    return v;
+  }
+  std::string name() const override { return "bad-network"; }
+  void feedImu(const ImuSample& sample) override { inner_.feedImu(sample); }
+  std::optional<RelativePoseMeasurement> feedFrame(const FrameInput& frame) override {
+    std::optional<RelativePoseMeasurement> m = inner_.feedFrame(frame);
+    if (!m) return m;
+    Vector6d error = Vector6d::Zero();
+    error.segment<2>(3) = Eigen::Vector2d(-drift_rad_, drift_rad_);
+    if (++pairs_ % outlier_every_ == 0) {
+      error.head<3>() = Eigen::Vector3d(0.3, -0.2, 0.1);            // 0.4 m
+      error.tail<3>() += Eigen::Vector3d(0.05, 0.08, -0.06);        // 6 deg
+      m->variance.head<3>().setConstant(1e-6);                      // and "sure" of it
+      m->variance.tail<3>().setConstant(1e-8);
+      ++outliers_;
+    }
+    m->T_prev_curr = m->T_prev_curr * SE3::exp(error);
+    return m;
+  }
+  void reset() override { inner_.reset(); }
+  int outliers() const { return outliers_; }
+
+ private:
+  test::GroundTruthReplaySource inner_;
+  double drift_rad_;
+  int outlier_every_;
+  int pairs_ = 0;
+  int outliers_ = 0;
+};
+
+TEST(SlidingWindowReplay, RecordedMeasurementsReproduceTheRun) {
+  FeatureSimOptions sim_options = test::simOptions(31, 10.0);
+  for (int f : {40, 41, 90}) sim_options.missing_frames.push_back(f);
+  sim_options.imu_gap_start_s = 5.0;
+  sim_options.imu_gap_end_s = 5.2;
+  const FeatureSimulation sim(sim_options);
+  const SlidingWindowOptions options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kHybrid);
+
+  SlidingWindowEstimator recorded(options, std::make_shared<test::GroundTruthReplaySource>(sim, test::replayVariance(), 5));
+  const RunResult original = test::runFromGroundTruth(sim, recorded);
+  const std::vector<RelativePoseMeasurement>& measurements = recorded.learnedMeasurements();
+  ASSERT_EQ(measurements.size(), sim.frames().size() - 1);
+
+  auto from_memory = std::make_shared<ReplayedRelativePoseSource>(measurements);
+  SlidingWindowEstimator replayed(options, from_memory);
+  const RunResult again = test::runFromGroundTruth(sim, replayed);
+  EXPECT_EQ(from_memory->replayed(), measurements.size());
+  EXPECT_EQ(from_memory->unmatched(), 0u);
+  ASSERT_EQ(again.trajectory.size(), original.trajectory.size());
+  for (std::size_t k = 0; k < original.trajectory.size(); ++k) {
+    ASSERT_EQ(again.trajectory[k].t_ns, original.trajectory[k].t_ns);
+    ASSERT_EQ(again.trajectory[k].T_W_B.translation(), original.trajectory[k].T_W_B.translation()) << "pose " << k;
+    ASSERT_EQ(again.trajectory[k].T_W_B.rotation().coeffs(), original.trajectory[k].T_W_B.rotation().coeffs());
+  }
+
+  // Through the CSV `ssf run --measurements` writes and `--replay-measurements` reads.
+  const std::filesystem::path csv = test::makeTempDir("replay") / "measurements.csv";
+  {
+    std::ofstream out(csv);
+    out << relativePoseCsvHeader() << "\n";
+    for (const RelativePoseMeasurement& m : measurements) out << toCsvRow(m) << "\n";
+  }
+  auto from_csv = std::make_shared<ReplayedRelativePoseSource>(markPredictedVariances(evaluation::readRelativePoseCsv(csv)));
+  SlidingWindowEstimator from_file(options, from_csv);
+  const RunResult via_csv = test::runFromGroundTruth(sim, from_file);
+  ASSERT_EQ(via_csv.trajectory.size(), original.trajectory.size());
+  double max_dp = 0.0, max_dr = 0.0;
+  for (std::size_t k = 0; k < original.trajectory.size(); ++k) {
+    const SE3& a = original.trajectory[k].T_W_B;
+    const SE3& b = via_csv.trajectory[k].T_W_B;
+    max_dp = std::max(max_dp, (a.translation() - b.translation()).norm());
+    max_dr = std::max(max_dr, so3::angle(a.rotation().conjugate() * b.rotation()));
+  }
+  // Not bit for bit: the CSV stores the rotation as a rotation vector, and exp(log(q))
+  // differs from q by ~1e-16, which the per-frame solves (8 Levenberg-Marquardt
+  // iterations, discrete step acceptances) amplify; measured 0.016 mm / 0.0002 deg at
+  // most over 10 s, against an estimator error of decimetres.
+  std::cout << "replay through the CSV: max difference " << max_dp << " m, " << max_dr * 180.0 / M_PI << " deg\n";
+  EXPECT_LT(max_dp, 1e-3);
+  EXPECT_LT(max_dr, 1e-4);
+  EXPECT_EQ(via_csv.diagnostics.failures.size(), original.diagnostics.failures.size());
+
+  // A duplicated pair is a bad recording, not a choice.
+  std::vector<RelativePoseMeasurement> duplicated = {measurements[0], measurements[0]};
+  EXPECT_THROW(ReplayedRelativePoseSource{duplicated}, std::invalid_argument);
+}
+
+TEST(SlidingWindowLearnedRobustness, DriftingOverconfidentNetworkWithOutliersAndImuHoles) {
+  FeatureSimOptions sim_options = test::simOptions(32, 20.0);
+  sim_options.imu_gap_start_s = 7.0;
+  sim_options.imu_gap_end_s = 7.2;
+  // Two holes: FeatureSimOptions holds one, the second is cut from the runner input below.
+  const FeatureSimulation sim(sim_options);
+  const double distance = FeatureSimulation::distance(0.0, 20.0);
+  const double drift = 0.1 * M_PI / 180.0;
+
+  auto run = [&](int consistency_frames, int* outliers) {
+    SlidingWindowOptions options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kHybrid);
+    options.learned.rotation_consistency_frames = consistency_frames;
+    auto source = std::make_shared<BadNetworkSource>(sim, drift, 25, 11);
+    SlidingWindowEstimator estimator(options, source);
+    RunnerInput input = test::simulationRunnerInput(sim);
+    const TimestampNs cut_from = secondsToNs(13.0), cut_to = secondsToNs(13.15);
+    input.imu.erase(std::remove_if(input.imu.begin(), input.imu.end(),
+                                   [&](const ImuSample& s) { return s.t_ns >= cut_from && s.t_ns < cut_to; }),
+                    input.imu.end());
+    RunnerOptions runner_options;
+    runner_options.initialize_from_ground_truth = true;
+    RunResult result = runEstimator(estimator, input, runner_options);
+    if (outliers) *outliers = source->outliers();
+    return result;
+  };
+
+  int outliers = 0;
+  const RunResult checked = run(40, &outliers);
+  const RunResult unchecked = run(0, nullptr);
+  const TrajectoryErrors e = test::trajectoryErrors(sim, checked.trajectory);
+  const TrajectoryErrors e_unchecked = test::trajectoryErrors(sim, unchecked.trajectory);
+  ASSERT_TRUE(e.finite);
+  std::cout << "bad network (" << outliers << " outliers): with the gyro check rmse " << e.position_rmse_m
+            << " m, final " << e.final_position_error_m << " m, rotation rmse " << e.rotation_rmse_rad * 180.0 / M_PI
+            << " deg; without: rmse " << e_unchecked.position_rmse_m << " m, final "
+            << e_unchecked.final_position_error_m << " m, rotation rmse "
+            << e_unchecked.rotation_rmse_rad * 180.0 / M_PI << " deg, " << unchecked.diagnostics.failures.size()
+            << " failures, over " << distance << " m; " << checked.diagnostics.counters.at("learned_rejected")
+            << " measurements rejected\n";
+  EXPECT_GE(outliers, 15);
+  EXPECT_TRUE(checked.diagnostics.failures.empty());
+  EXPECT_EQ(checked.trajectory.size(), sim.frames().size());
+  EXPECT_GE(checked.diagnostics.counters.at("imu_gaps_bridged"), 6.0);   // 0.2 s + 0.15 s holes
+  EXPECT_GT(checked.diagnostics.counters.at("learned_rotation_mean_inflation"), 10.0);
+  EXPECT_GE(checked.diagnostics.counters.at("learned_rejected"), 10.0);   // most of the 15 outliers
+  // Stated tolerance (measured: rmse 0.32 m, final 0.20 m, rotation 1.5 deg; without the
+  // check 3.0 m, 3.0 m, 9.7 deg): position RMSE 0.6 m, final error 4 % of the 24 m path,
+  // rotation RMSE 2.5 deg.
+  EXPECT_LT(e.position_rmse_m, 0.6);
+  EXPECT_LT(e.final_position_error_m, 0.04 * distance);
+  EXPECT_LT(e.rotation_rmse_rad, 2.5 * M_PI / 180.0);
+  // The check is what keeps it there.
+  EXPECT_GT(e_unchecked.position_rmse_m, 3.0 * e.position_rmse_m);
+}
+
+// The floor formula by hand: white errors keep their mean square, a drift is counted
+// H − 1 more times, and too few samples give no floor.
+TEST(LearnedRotationConsistency, FloorFromWhiteErrorsAndFromADrift) {
+  LearnedRotationConsistency white(10, 3);
+  white.add(Eigen::Vector3d(1e-3, 0.0, 0.0));
+  white.add(Eigen::Vector3d(-1e-3, 0.0, 0.0));
+  EXPECT_FALSE(white.varianceFloor());
+  white.add(Eigen::Vector3d(1e-3, 0.0, 0.0));
+  white.add(Eigen::Vector3d(-1e-3, 0.0, 0.0));
+  white.add(Eigen::Vector3d(std::nan(""), 0.0, 0.0));   // ignored
+  EXPECT_EQ(white.samples(), 4u);
+  const Eigen::Vector3d floor = *white.varianceFloor();
+  // median(d) = 0 (mean of the middle two), s² = 1e-6 / 0.454936.
+  EXPECT_NEAR(floor.x(), 1e-6 / 0.454936, 1e-15);
+  EXPECT_EQ(floor.y(), 0.0);
+
+  LearnedRotationConsistency drift(10, 3);
+  for (int k = 0; k < 10; ++k) drift.add(Eigen::Vector3d(2e-3, 0.0, 0.0));
+  const double s2 = 4e-6 / 0.454936;
+  const double drift2 = 4e-6 - s2 * M_PI / 20.0;
+  EXPECT_NEAR(drift.varianceFloor()->x(), s2 + 9.0 * drift2, 1e-15);
+  // The horizon forgets: after 10 white samples the drift is gone.
+  for (int k = 0; k < 10; ++k) drift.add(Eigen::Vector3d(k % 2 ? 2e-3 : -2e-3, 0.0, 0.0));
+  EXPECT_NEAR(drift.varianceFloor()->x(), s2, 1e-15);
+}
+
+}  // namespace
+}  // namespace ssf::optimizer
