@@ -28,6 +28,7 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#include "ssf/datasets/image_view.h"
 #include <Eigen/Cholesky>
 #include <opencv2/core.hpp>
 
@@ -42,18 +43,6 @@ namespace {
 
 using ssf::simulator::MotionProfile;
 using ssf::simulator::Simulation;
-
-ssf::Image toImage(cv::Mat mat) {
-  auto pixels = std::make_shared<cv::Mat>(std::move(mat));
-  ssf::Image image;
-  image.width = pixels->cols;
-  image.height = pixels->rows;
-  image.channels = pixels->channels();
-  image.stride = pixels->step[0];
-  image.data = pixels->data;
-  image.owner = pixels;
-  return image;
-}
 
 /// MSCKF options matching the simulated sensors (as `ssf run` builds them).
 ssf::MsckfEstimatorOptions msckfOptions(const ssf::Sequence& sequence) {
@@ -122,7 +111,7 @@ RunStats runSequence(const Simulation& sim, const std::vector<cv::Mat>& frames, 
     ssf::FrameInput input;
     input.t_ns = t;
     input.index = i;
-    input.image = toImage(frames[i]);  // shares the pixels, no copy
+    input.image = ssf::imageFromMat(frames[i]);  // shares the pixels, no copy
     msckf.feedFrame(input);
     if (!collect_nees) continue;
     const ssf::MsckfState& state = msckf.filter().state();

@@ -13,5 +13,6 @@ ssf_add_library(NAME datasets
     src/euroc_writer.cpp
     src/sequence_stats.cpp
     src/dataset.cpp
+    src/image_view.cpp
   LINK_PUBLIC ssf::estimator opencv_core
   LINK_PRIVATE opencv_imgcodecs yaml-cpp)

@@ -8,6 +8,7 @@ if(SSF_WITH_TORCH)
       src/preprocessing.cpp
       src/training_data.cpp
       src/network.cpp
+      src/archive_format.cpp
       src/checkpoint.cpp
       src/trainer.cpp
       src/learned_frontend.cpp

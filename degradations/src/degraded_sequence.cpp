@@ -4,6 +4,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "ssf/datasets/image_view.h"
 #include "ssf/degradations/degradation_plan.h"
 #include "ssf/degradations/image_degradations.h"
 #include "ssf/degradations/imu_degradations.h"
@@ -126,15 +127,7 @@ RunnerInput DegradedSequence::runnerInput(std::size_t camera, bool color) const 
     input.frames.push_back(slot);
   }
   input.load_image = [this, camera, color](const FrameSlot& slot) {
-    auto pixels = std::make_shared<cv::Mat>(degradedPixels(camera, slot.index, color));
-    Image image;
-    image.width = pixels->cols;
-    image.height = pixels->rows;
-    image.channels = pixels->channels();
-    image.stride = pixels->step[0];
-    image.data = pixels->data;
-    image.owner = pixels;
-    return image;
+    return imageFromMat(degradedPixels(camera, slot.index, color));
   };
   return input;
 }

@@ -14,23 +14,12 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ssf/datasets/dataset.h"
+#include "ssf/datasets/image_view.h"
 #include "ssf/estimator/input_error.h"
 #include "ssf/estimator/relative_pose_measurement.h"
 #include "ssf/learned/learned_frontend.h"
 
 namespace {
-
-ssf::Image toImage(cv::Mat mat) {
-  auto pixels = std::make_shared<cv::Mat>(std::move(mat));
-  ssf::Image image;
-  image.width = pixels->cols;
-  image.height = pixels->rows;
-  image.channels = pixels->channels();
-  image.stride = pixels->step[0];
-  image.data = pixels->data;
-  image.owner = pixels;
-  return image;
-}
 
 /// Ground-truth body pose nearest to `t_ns` (IMU clock), within 10 ms.
 std::optional<ssf::SE3> groundTruthPose(const ssf::Sequence& sequence, ssf::TimestampNs t_ns) {
@@ -68,7 +57,7 @@ int main(int argc, char** argv) {
       while (next_imu < sequence.imu.size() && sequence.imu[next_imu].t_ns <= t_cam + td) {
         source->feedImu(sequence.imu[next_imu++]);
       }
-      const std::optional<ssf::RelativePoseMeasurement> m = source->feedFrame({t_cam, i, toImage(camera.loadImage(i))});
+      const std::optional<ssf::RelativePoseMeasurement> m = source->feedFrame({t_cam, i, ssf::imageFromMat(camera.loadImage(i))});
       if (!m) continue;
       const std::optional<ssf::SE3> prev = groundTruthPose(sequence, m->t_prev_ns + td);
       const std::optional<ssf::SE3> curr = groundTruthPose(sequence, m->t_curr_ns + td);

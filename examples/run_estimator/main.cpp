@@ -14,6 +14,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ssf/datasets/dataset.h"
+#include "ssf/datasets/image_view.h"
 #include "ssf/estimator/dead_reckoning.h"
 #include "ssf/estimator/input_error.h"
 #include "ssf/estimator/msckf_estimator.h"
@@ -23,18 +24,6 @@
 #include "ssf/frontends/tracker_factory.h"
 
 namespace {
-
-ssf::Image toImage(cv::Mat mat) {
-  auto pixels = std::make_shared<cv::Mat>(std::move(mat));
-  ssf::Image image;
-  image.width = pixels->cols;
-  image.height = pixels->rows;
-  image.channels = pixels->channels();
-  image.stride = pixels->step[0];
-  image.data = pixels->data;
-  image.owner = pixels;
-  return image;
-}
 
 /// The ground-truth sample nearest to `t_ns` (IMU clock) within 10 ms, as a state.
 std::optional<ssf::ImuState> nearestGroundTruth(const ssf::Sequence& sequence, ssf::TimestampNs t_ns) {
@@ -82,7 +71,7 @@ int main(int argc, char** argv) {
     ssf::RunnerInput input;
     input.imu = sequence.imu;
     for (std::size_t i = 0; i < camera.frames.size(); ++i) input.frames.push_back({camera.frames[i].t_ns, i, true});
-    input.load_image = [&camera](const ssf::FrameSlot& slot) { return toImage(camera.loadImage(slot.index)); };
+    input.load_image = [&camera](const ssf::FrameSlot& slot) { return ssf::imageFromMat(camera.loadImage(slot.index)); };
     input.ground_truth_state = [&](ssf::TimestampNs t_cam) { return nearestGroundTruth(sequence, t_cam + td); };
 
     std::unique_ptr<ssf::Estimator> estimator;

@@ -2,51 +2,18 @@
 
 #include <sstream>
 
+#include "archive_format.h"
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/estimator/input_error.h"
 
 namespace ssf::learned {
 namespace {
 
-// Archive keys may not contain dots (they name nested archives).
-std::string archiveKey(const std::string& name) {
-  std::string key = "p_";
-  for (char c : name) key += c == '.' ? '-' : c;
-  return key;
-}
-
 std::vector<std::pair<std::string, torch::Tensor>> namedTensors(SelectiveFusionNet& net) {
   std::vector<std::pair<std::string, torch::Tensor>> tensors;
   for (const auto& p : net->named_parameters()) tensors.emplace_back(p.key(), p.value());
   for (const auto& b : net->named_buffers()) tensors.emplace_back(b.key(), b.value());
   return tensors;
-}
-
-/// FNV-1a over the config text and every tensor's bytes, in a fixed order.
-std::int64_t checksum(const std::string& config_yaml, const std::vector<std::pair<std::string, torch::Tensor>>& tensors) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, std::size_t n) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= bytes[i];
-      h *= 1099511628211ull;
-    }
-  };
-  mix(config_yaml.data(), config_yaml.size());
-  for (const auto& [name, tensor] : tensors) {
-    mix(name.data(), name.size());
-    const torch::Tensor t = tensor.detach().to(torch::kCPU).contiguous();
-    mix(t.data_ptr(), t.numel() * t.element_size());
-  }
-  return static_cast<std::int64_t>(h);
-}
-
-std::string shapeText(const torch::IntArrayRef& sizes) {
-  std::ostringstream out;
-  out << "[";
-  for (std::size_t i = 0; i < sizes.size(); ++i) out << (i ? ", " : "") << sizes[i];
-  out << "]";
-  return out.str();
 }
 
 std::string readString(torch::serialize::InputArchive& archive, const std::string& key, const std::string& file) {
@@ -101,7 +68,7 @@ void saveModel(const std::filesystem::path& path, const LearnedConfig& config, S
   archive.write("format", c10::IValue(std::string(kModelFormatName)));
   archive.write("format_version", c10::IValue(kModelFormatVersion));
   archive.write("config_yaml", c10::IValue(yaml));
-  archive.write("checksum", c10::IValue(checksum(yaml, tensors)));
+  archive.write("checksum", c10::IValue(archiveChecksum({&yaml}, tensors)));
   for (const auto& [name, tensor] : tensors) archive.write(archiveKey(name), tensor.detach().to(torch::kCPU));
   if (extra) extra(archive);
   writeFileAtomically(path, [&archive](std::ostream& out) { archive.save_to(out); });
@@ -140,7 +107,7 @@ LoadedModel loadModel(const std::filesystem::path& path, const ArchiveReader& ex
       tensor.copy_(stored);
     }
   }
-  if (readInt(archive, "checksum", file) != checksum(yaml, tensors)) {
+  if (readInt(archive, "checksum", file) != archiveChecksum({&yaml}, tensors)) {
     throw InputError(file, 0, "checksum", "does not match the weights: the file is corrupted");
   }
   for (const auto& p : model.net->parameters()) model.parameter_count += p.numel();

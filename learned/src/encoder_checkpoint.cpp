@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "archive_format.h"
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/estimator/input_error.h"
 
@@ -11,43 +12,7 @@ namespace {
 // The network registers the encoder under this name (SelectiveFusionNetImpl).
 constexpr const char* kVisualPrefix = "visual.";
 
-// Archive keys may not contain dots (checkpoint.cpp's convention).
-std::string archiveKey(const std::string& name) {
-  std::string key = "p_";
-  for (char c : name) key += c == '.' ? '-' : c;
-  return key;
-}
-
 bool isConv(const std::string& name) { return name.rfind("conv", 0) == 0; }
-
-/// FNV-1a over the config, the summary and every tensor's name and bytes (as checkpoint.cpp).
-std::int64_t checksum(const std::string& config_yaml, const std::string& summary,
-                      const std::vector<std::pair<std::string, torch::Tensor>>& tensors) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, std::size_t n) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= bytes[i];
-      h *= 1099511628211ull;
-    }
-  };
-  mix(config_yaml.data(), config_yaml.size());
-  mix(summary.data(), summary.size());
-  for (const auto& [name, tensor] : tensors) {
-    mix(name.data(), name.size());
-    const torch::Tensor t = tensor.detach().to(torch::kCPU).contiguous();
-    mix(t.data_ptr(), t.numel() * t.element_size());
-  }
-  return static_cast<std::int64_t>(h);
-}
-
-std::string shapeText(const torch::IntArrayRef& sizes) {
-  std::ostringstream out;
-  out << "[";
-  for (std::size_t i = 0; i < sizes.size(); ++i) out << (i ? ", " : "") << sizes[i];
-  out << "]";
-  return out.str();
-}
 
 c10::IValue readValue(torch::serialize::InputArchive& archive, const std::string& key, const std::string& file) {
   c10::IValue value;
@@ -106,7 +71,7 @@ void saveEncoder(const std::filesystem::path& path, const LearnedConfig& config,
   std::string names;
   for (const auto& t : tensors) names += t.first + "\n";
   archive.write("tensor_names", c10::IValue(names));
-  archive.write("checksum", c10::IValue(checksum(yaml, summary, tensors)));
+  archive.write("checksum", c10::IValue(archiveChecksum({&yaml, &summary}, tensors)));
   for (const auto& [name, tensor] : tensors) archive.write(archiveKey(name), tensor);
   writeFileAtomically(path, [&archive](std::ostream& out) { archive.save_to(out); });
 }
@@ -154,7 +119,7 @@ PretrainedEncoder loadEncoderFile(const std::filesystem::path& path) {
     encoder.tensors.emplace_back(name, stored);
   }
   const c10::IValue stored_checksum = readValue(archive, "checksum", file);
-  if (!stored_checksum.isInt() || stored_checksum.toInt() != checksum(yaml, encoder.summary, encoder.tensors)) {
+  if (!stored_checksum.isInt() || stored_checksum.toInt() != archiveChecksum({&yaml, &encoder.summary}, encoder.tensors)) {
     throw InputError(file, 0, "checksum", "does not match the weights: the file is corrupted");
   }
   return encoder;

@@ -7,25 +7,11 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ground_truth_lookup.h"
+#include "ssf/datasets/image_view.h"
 #include "ssf/degradations/degraded_sequence.h"
 #include "ssf/estimator/input_error.h"
 
 namespace ssf::cli {
-namespace {
-
-Image toImage(cv::Mat mat) {
-  auto pixels = std::make_shared<cv::Mat>(std::move(mat));
-  Image image;
-  image.width = pixels->cols;
-  image.height = pixels->rows;
-  image.channels = pixels->channels();
-  image.stride = pixels->step[0];
-  image.data = pixels->data;
-  image.owner = pixels;
-  return image;
-}
-
-}  // namespace
 
 RunnerInput cleanRunnerInput(const Sequence& sequence) {
   RunnerInput input;
@@ -37,7 +23,7 @@ RunnerInput cleanRunnerInput(const Sequence& sequence) {
     slot.index = i;
     input.frames.push_back(slot);
   }
-  input.load_image = [&camera](const FrameSlot& slot) { return toImage(camera.loadImage(slot.index)); };
+  input.load_image = [&camera](const FrameSlot& slot) { return imageFromMat(camera.loadImage(slot.index)); };
   return input;
 }
 

@@ -1,0 +1,40 @@
+#include "archive_format.h"
+
+#include <sstream>
+
+namespace ssf::learned {
+
+std::string archiveKey(const std::string& name) {
+  std::string key = "p_";
+  for (char c : name) key += c == '.' ? '-' : c;
+  return key;
+}
+
+std::int64_t archiveChecksum(std::initializer_list<const std::string*> texts,
+                             const std::vector<std::pair<std::string, torch::Tensor>>& tensors) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, std::size_t n) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= bytes[i];
+      h *= 1099511628211ull;
+    }
+  };
+  for (const std::string* text : texts) mix(text->data(), text->size());
+  for (const auto& [name, tensor] : tensors) {
+    mix(name.data(), name.size());
+    const torch::Tensor t = tensor.detach().to(torch::kCPU).contiguous();
+    mix(t.data_ptr(), t.numel() * t.element_size());
+  }
+  return static_cast<std::int64_t>(h);
+}
+
+std::string shapeText(const torch::IntArrayRef& sizes) {
+  std::ostringstream out;
+  out << "[";
+  for (std::size_t i = 0; i < sizes.size(); ++i) out << (i ? ", " : "") << sizes[i];
+  out << "]";
+  return out.str();
+}
+
+}  // namespace ssf::learned
