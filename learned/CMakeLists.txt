@@ -10,6 +10,7 @@ if(SSF_WITH_TORCH)
       src/network.cpp
       src/archive_format.cpp
       src/checkpoint.cpp
+      src/training_device.cpp
       src/trainer.cpp
       src/learned_frontend.cpp
       src/flow_decoder.cpp

@@ -18,6 +18,7 @@
 #include "ssf/estimator/input_error.h"
 #include "ssf/learned/training.h"
 #include "training_data.h"
+#include "training_device.h"
 
 namespace ssf::learned {
 namespace {
@@ -191,13 +192,7 @@ TrainResult trainNetwork(const TrainRequest& request) {
   const TrainingConfig& training = config.training;
   if (request.train_data.empty()) throw InputError("command line", 0, "--data", "no training data given");
   if (request.val_data.empty()) throw InputError("command line", 0, "--val", "no validation data given");
-  if (request.device != "cpu" && request.device != "cuda") {
-    throw InputError("command line", 0, "--device", "must be cpu or cuda, got '" + request.device + "'");
-  }
-  if (request.device == "cuda" && !torch::cuda::is_available()) {
-    throw InputError("command line", 0, "--device", "cuda requested but this libtorch has no usable CUDA device");
-  }
-  const torch::Device device(request.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  const torch::Device device = trainingDevice(request.device);
   torch::set_num_threads(training.threads);
   torch::manual_seed(training.seed);
   auto log = [&request](const std::string& line) {

@@ -6,16 +6,22 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install ${SSF_BUILD_DIR} --prefix ${p
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "install failed (${rc})")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${SSF_CONSUMER_SOURCE} -B ${SSF_SCRATCH}/build
-                        -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
-                RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "configuring the consumer against the installed package failed (${rc})")
-endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${SSF_SCRATCH}/build RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "building the consumer failed (${rc})")
-endif()
+
+# Configures and builds an example from outside the tree against the installed package.
+function(build_example name source binary_dir)
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${source} -B ${binary_dir}
+                          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+                  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "configuring ${name} against the installed package failed (${rc}): ${err}")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} --build ${binary_dir} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "building ${name} failed (${rc})")
+  endif()
+endfunction()
+
+build_example(examples/find_package_consumer ${SSF_CONSUMER_SOURCE} ${SSF_SCRATCH}/build)
 set(args)
 if(EXISTS ${SSF_EUROC_EXCERPT})
   set(args ${SSF_EUROC_EXCERPT})
@@ -29,16 +35,7 @@ endif()
 # examples/run_estimator: MSCKF + KLT from the installed package on a sequence the
 # installed `ssf simulate` renders (so it runs without ../shared/data too).
 if(SSF_RUN_ESTIMATOR_SOURCE)
-  execute_process(COMMAND ${CMAKE_COMMAND} -S ${SSF_RUN_ESTIMATOR_SOURCE} -B ${SSF_SCRATCH}/build-run-estimator
-                          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
-                  RESULT_VARIABLE rc OUTPUT_QUIET)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "configuring examples/run_estimator against the installed package failed (${rc})")
-  endif()
-  execute_process(COMMAND ${CMAKE_COMMAND} --build ${SSF_SCRATCH}/build-run-estimator RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "building examples/run_estimator failed (${rc})")
-  endif()
+  build_example(examples/run_estimator ${SSF_RUN_ESTIMATOR_SOURCE} ${SSF_SCRATCH}/build-run-estimator)
   set(sim ${SSF_SCRATCH}/sim_mav)
   execute_process(COMMAND ${prefix}/bin/ssf simulate --profile mav --seed 11 --duration 4 --resolution 192x96 --out ${sim}
                   RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
@@ -63,16 +60,7 @@ endif()
 # share/ssf/models, run through ssf::learned from outside the tree (torch builds only),
 # on a car sequence at the network's input size rendered by the installed `ssf simulate`.
 if(SSF_WITH_TORCH AND SSF_LEARNED_ODOMETRY_SOURCE)
-  execute_process(COMMAND ${CMAKE_COMMAND} -S ${SSF_LEARNED_ODOMETRY_SOURCE} -B ${SSF_SCRATCH}/build-learned-odometry
-                          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
-                  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "configuring examples/learned_odometry against the installed package failed (${rc}): ${err}")
-  endif()
-  execute_process(COMMAND ${CMAKE_COMMAND} --build ${SSF_SCRATCH}/build-learned-odometry RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "building examples/learned_odometry failed (${rc})")
-  endif()
+  build_example(examples/learned_odometry ${SSF_LEARNED_ODOMETRY_SOURCE} ${SSF_SCRATCH}/build-learned-odometry)
   set(car ${SSF_SCRATCH}/sim_car)
   execute_process(COMMAND ${prefix}/bin/ssf simulate --profile car --seed 11 --duration 6 --resolution 128x64 --out ${car}
                   RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
