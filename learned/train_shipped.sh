@@ -28,7 +28,8 @@
 #   WORK_DIR   data and logs (default: out/learned); existing data folders are reused.
 # Env: EPOCHS (default from the config), THREADS (torch threads; 1 on a busy machine,
 #      where OpenMP barriers stall), VARIANTS (default "vo direct soft hard"),
-#      LOG_DIR (default WORK_DIR/logs), SIM_ONLY=1 (the old pure-simulation recipe),
+#      LOG_DIR (default WORK_DIR/logs), MODELS_DIR (where the trained .pt files are
+#      copied; default learned/models, the shipped weights), SIM_ONLY=1 (the old pure-simulation recipe),
 #      KITTI_FRAMES / EUROC_FRAMES (frames per real-motion train sequence),
 #      RENDER_THREADS (ssf simulate --threads, default unset = 1 thread: two renders
 #      run at a time), TRAIN_MAX_FRAMES (ssf train --max-frames),
@@ -43,7 +44,7 @@ build="${1:-$here/build}"
 work="${2:-$here/out/learned}"
 ssf="$build/tools/ssf"
 data="$work/data"
-models="$here/learned/models"
+models="${MODELS_DIR:-$here/learned/models}"
 logs="${LOG_DIR:-$work/logs}"
 mkdir -p "$data" "$logs" "$models"
 

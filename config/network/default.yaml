@@ -32,6 +32,10 @@ training:
   epochs: 8                   # budget: ~5 min per variant on 2 busy shared cores
   patience: 3                 # early stopping
   learning_rate: 0.001        # Adam (from scratch, small model)
+  # constant | cosine (decays to learning_rate_final at the last step). Cosine over 12
+  # epochs fits the training set 3x better and overfits: learned/models/README.md.
+  lr_schedule: constant
+  learning_rate_final: 0.00001
   weight_decay: 0.0
   grad_clip: 5.0
   kappa: 1.0                  # MSE(t) + kappa MSE(r) on unit-variance targets

@@ -35,6 +35,7 @@ training:
   epochs: 100
   patience: 10
   learning_rate: 0.0001       # Adam, as the paper
+  lr_schedule: constant       # as the paper
   weight_decay: 0.0
   grad_clip: 5.0
   kappa: 1.0

@@ -89,6 +89,8 @@ std::vector<Field> fieldsOf(LearnedConfig& c, std::string* variant_text) {
   integer("training", "epochs", &t.epochs, 0, 1000000);
   integer("training", "patience", &t.patience, 1, 1000000);
   real("training", "learning_rate", &t.learning_rate, 1e-9, 10.0);
+  text("training", "lr_schedule", &t.lr_schedule, {"constant", "cosine"});
+  real("training", "learning_rate_final", &t.learning_rate_final, 0.0, 10.0);
   real("training", "weight_decay", &t.weight_decay, 0.0, 10.0);
   real("training", "grad_clip", &t.grad_clip, 0.0, 1e6);
   real("training", "kappa", &t.kappa, 0.0, 1e6);
@@ -133,6 +135,9 @@ void crossChecks(const LearnedConfig& c, const std::string& source) {
   }
   if (c.network.fusion.temperature_end > c.network.fusion.temperature_start) {
     throw InputError(source, 0, "network.fusion.temperature_end", "must not exceed temperature_start");
+  }
+  if (c.training.lr_schedule == "cosine" && c.training.learning_rate_final > c.training.learning_rate) {
+    throw InputError(source, 0, "training.learning_rate_final", "must not exceed learning_rate (cosine decays)");
   }
 }
 

@@ -11,6 +11,7 @@
 
 #include "checkpoint.h"
 #include "encoder_checkpoint.h"
+#include "learning_rate_schedule.h"
 #include "network.h"
 #include "preprocessing.h"
 #include "ssf/datasets/atomic_output.h"
@@ -269,6 +270,11 @@ TrainResult trainNetwork(const TrainRequest& request) {
   const std::size_t total_steps = steps_per_epoch * static_cast<std::size_t>(std::max(0, training.epochs - first_epoch));
   std::size_t steps_done = 0;
   bool stopped_early = false;
+  // The schedule runs over every epoch of the run, resumed or not.
+  const std::size_t schedule_steps = steps_per_epoch * static_cast<std::size_t>(std::max(0, training.epochs));
+  auto setLearningRate = [&optimizer](double rate) {
+    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
+  };
 
   for (int epoch = first_epoch; epoch < training.epochs; ++epoch) {
     const auto epoch_start = Clock::now();
@@ -303,6 +309,8 @@ TrainResult trainNetwork(const TrainRequest& request) {
         ++batch.batch;
       }
       const BatchTensors t = toTensors(batch, config.network, device);
+      const std::size_t step = static_cast<std::size_t>(epoch) * steps_per_epoch + i / training.batch_size;
+      setLearningRate(learningRateAt(training, step, schedule_steps));
       optimizer.zero_grad();
       const Prediction p = net->forward(t.images, t.imu, temperature, MaskMode::kStochastic);
       const LossParts loss = computeLoss(net, p, t.targets, training);

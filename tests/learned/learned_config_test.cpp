@@ -1,9 +1,11 @@
 // Torch-free parts of learned/: YAML config, IMU resampling, training samples.
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
 #include "learned_test_support.h"
+#include "learning_rate_schedule.h"
 #include "preprocessing.h"
 #include "ssf/datasets/dataset.h"
 #include "ssf/estimator/input_error.h"
@@ -44,6 +46,31 @@ TEST(LearnedConfig, BadValuesNameFileLineAndKey) {
   EXPECT_THROW(parseLearnedConfig("training:\n  kappa: -1\n", "x.yaml"), InputError);
   EXPECT_THROW(parseLearnedConfig("network:\n  visual:\n    image_width: 100\n", "x.yaml"), InputError);
   EXPECT_THROW(parseLearnedConfig("training:\n  epochs: many\n", "x.yaml"), InputError);
+  try {
+    parseLearnedConfig("training:\n  lr_schedule: cosine\n  learning_rate: 0.001\n  learning_rate_final: 0.01\n",
+                       "x.yaml");
+    FAIL() << "a cosine schedule that rises was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "training.learning_rate_final");
+  }
+}
+
+TEST(LearningRateSchedule, CosineRunsFromTheStartRateToTheFinalRate) {
+  TrainingConfig t;
+  t.learning_rate = 1e-3;
+  t.learning_rate_final = 1e-5;
+  t.lr_schedule = "constant";
+  EXPECT_DOUBLE_EQ(learningRateAt(t, 0, 101), 1e-3);
+  EXPECT_DOUBLE_EQ(learningRateAt(t, 100, 101), 1e-3);
+  t.lr_schedule = "cosine";
+  EXPECT_DOUBLE_EQ(learningRateAt(t, 0, 101), 1e-3);
+  EXPECT_DOUBLE_EQ(learningRateAt(t, 100, 101), 1e-5);
+  // Half way: cos(pi/2) = 0, the mean of the two rates; a quarter: (1 + cos(pi/4)) / 2.
+  EXPECT_NEAR(learningRateAt(t, 50, 101), 0.5 * (1e-3 + 1e-5), 1e-15);
+  EXPECT_NEAR(learningRateAt(t, 25, 101), 1e-5 + (1e-3 - 1e-5) * 0.5 * (1.0 + std::sqrt(0.5)), 1e-15);
+  // Monotone, and past the end it stays at the final rate.
+  for (std::size_t k = 1; k < 101; ++k) EXPECT_LE(learningRateAt(t, k, 101), learningRateAt(t, k - 1, 101));
+  EXPECT_DOUBLE_EQ(learningRateAt(t, 500, 101), 1e-5);
 }
 
 TEST(ImuResampling, InterpolatesLinearlyAtEvenlySpacedTimes) {

@@ -78,7 +78,9 @@ struct TrainingConfig {
   int batch_size = 8;           ///< subsequences per step
   int epochs = 20;              ///< maximum epochs
   int patience = 5;             ///< early stopping: epochs without validation improvement
-  double learning_rate = 1e-3;  ///< Adam
+  double learning_rate = 1e-3;  ///< Adam (the starting rate under a schedule)
+  std::string lr_schedule = "constant";  ///< constant | cosine (decays to learning_rate_final at the last step)
+  double learning_rate_final = 1e-5;     ///< cosine: rate at the last step of the run
   double weight_decay = 0.0;    ///< Adam L2
   double grad_clip = 5.0;       ///< gradient norm clip; 0 = off
   /// Loss on normalized targets: MSE(t) + kappa * MSE(r). With targets scaled to unit
