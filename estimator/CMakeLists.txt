@@ -16,6 +16,7 @@ ssf_add_library(NAME estimator
     src/msckf_state.cpp
     src/msckf_update.cpp
     src/msckf_health.cpp
+    src/msckf_consistency_monitor.cpp
     src/msckf_filter.cpp
     src/msckf_relative_pose_update.cpp
     src/msckf_estimator.cpp

@@ -9,3 +9,21 @@
 msckf:
   first_estimate_jacobians: false
   max_clones: 20
+  # Slow-drift detection (estimator/include/ssf/estimator/msckf_options.h,
+  # MsckfConsistencyOptions; the built-in defaults shown). Over a sliding window the
+  # visual updates' pooled NIS is tested against chi-square(dof) (absolute) and against
+  # max_nis_ratio x the run's own median NIS/dof (relative: the 0.7 px pixel noise is
+  # conservative, so healthy windows sit at NIS/dof 0.02-0.06); the gate's rejected
+  # share is tested against max_rejected_share. A firing test is a failure ("slow
+  # drift: ...") followed by re-initialization. Clean 60 s rendered runs: largest window
+  # 1.5-1.9x the median (no failure); the `all` preset's drifting runs: 4-8x.
+  # consistency:
+  #   enabled: true
+  #   window_s: 5.0                  # s
+  #   min_dof: 50
+  #   nis_false_alarm: 1.0e-6        # per window, absolute test
+  #   max_nis_ratio: 4.0             # 0: relative test off
+  #   min_reference_frames: 100
+  #   max_rejected_share: 0.5        # 1: off
+  #   min_gated: 50
+  #   reinit_velocity_std_mps: 1.0   # added velocity std at the re-initialization

@@ -7,7 +7,11 @@ sliding_window:
   mode: classical                  # hybrid | classical | full
   window_size: 10                  # [frames] in the window, each a pose + speed-bias block
   max_imu_gap_s: 0.03              # [s] a larger hole between IMU samples is a missing IMU window
-  imu_gap_information_scale: 1.0e-4  # share of its information the IMU factor bridging a hole keeps (interpolation across a hole is poor)
+  imu_hole:                        # the unknown motion in a bridged IMU hole: random walks of angular rate / specific force; covariance grows with the hole length, biases keep their information
+    angular_acceleration_density: 0.7  # [rad/s^2/sqrt(Hz)] (measured on real EuRoC V1_03 / V2_02)
+    jerk_density: 6.0                  # [m/s^3/sqrt(Hz)]
+  imu_gap_information_scale: 1.0   # extra share of its information a bridged IMU factor keeps on top of imu_hole (1 = the model alone)
+  imu_gated_information_scale: 1.0e-4  # share of its information an IMU factor failing the imu_gate_ratio test keeps
   imu_gate_ratio: 50.0             # an IMU factor whose chi-square after the first solve exceeds this x the window median is down-weighted like a hole (0 disables)
   marginalization_eigenvalue_epsilon: 1.0e-8   # relative; smaller eigenvalues of the prior count as 0
   solver:
@@ -30,6 +34,7 @@ sliding_window:
     loss_scale: 3.0                # in whitened units
     rotation_consistency_frames: 40      # learned rotation variance >= its measured disagreement with the gyro, drift counted over this many pairs (0 disables)
     rotation_consistency_min_samples: 5  # pairs before that floor applies
+    gyro_measured_rotation_variance: 1.0e-2  # [rad^2] floor on learned rotations of pairs the gyro measured (complete, ungated IMU window); 0 disables
     outlier_confidence: 0.9999           # chi-square(6) test at the IMU prediction; a failing measurement is left out (0 disables)
     outlier_velocity_std_mps: 0.5        # [m/s] velocity uncertainty of that prediction
     outlier_max_consecutive: 3           # after this many rejections in a row the next measurement is taken
@@ -67,6 +72,8 @@ sliding_window:
     max_starved_frames: 20         # consecutive frames that saw >= starvation_min_observed features
     starvation_min_observed: 20    #   but kept < starvation_min_tracks in the solve: visual-inertial divergence
     starvation_min_tracks: 5
+    learned_divergence_frames: 20        # hybrid: this many recent frames ...
+    learned_divergence_rejections: 10    #   with at least this many learned measurements failing the outlier test: divergence, re-initialize (0 frames disables)
   static_init:                     # used unless --init ground-truth
     window_s: 1.0
     max_accel_std: 1.5

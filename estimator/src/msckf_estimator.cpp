@@ -116,6 +116,8 @@ void MsckfEstimator::processPending() {
     features_used_ += report.features_used;
     features_rejected_ += report.features_rejected_gate;
     features_failed_triangulation_ += report.features_failed_triangulation;
+    nis_used_ += report.nis_used;
+    nis_dof_ += report.nis_dof;
     trajectory_.push_back({frame.t_ns, filter_.state().imu.pose()});
   }
 }
@@ -133,6 +135,8 @@ EstimatorDiagnostics MsckfEstimator::diagnostics() const {
   d.counters["mean_features_used"] = features_used_ / frames;
   d.counters["mean_features_rejected_gate"] = features_rejected_ / frames;
   d.counters["mean_features_failed_triangulation"] = features_failed_triangulation_ / frames;
+  // Filter consistency: about 1 for a consistent filter (a little less, the gate cuts the tail).
+  if (nis_dof_ > 0.0) d.counters["nis_per_dof"] = nis_used_ / nis_dof_;
   d.counters["imu_samples_dropped"] = static_cast<double>(filter_.droppedImuSamples());
   d.counters["failures"] = static_cast<double>(filter_.failures().size());
   d.counters["static_init_rejected_visually"] = static_cast<double>(static_init_rejected_visually_);

@@ -11,7 +11,8 @@
 
 namespace ssf {
 
-MsckfFilter::MsckfFilter(MsckfOptions options) : options_(std::move(options)), gate_(options_.chi2_confidence) {}
+MsckfFilter::MsckfFilter(MsckfOptions options)
+    : options_(std::move(options)), gate_(options_.chi2_confidence), consistency_(options_.consistency) {}
 
 void MsckfFilter::initialize(const ImuState& state) { initialize(state, options_.initial_std); }
 
@@ -23,6 +24,7 @@ void MsckfFilter::initialize(const ImuState& state, const MsckfInitialStd& initi
   imu_first_estimate_ = state_.imu;
   last_good_ = state_;
   tracks_.clear();
+  consistency_.reset();
   trimImuBuffer();
 }
 
@@ -138,6 +140,17 @@ MsckfFrameReport MsckfFilter::feedFrame(TimestampNs t_cam_ns, const FrameObserva
     report.diverged = true;
     return report;
   }
+  const MsckfUpdateStatistics update_stats{report.nis_used, report.nis_dof, report.features_used, report.features_rejected_gate};
+  if (const auto reason = consistency_.add(t_cam_ns, update_stats)) {
+    recover(t_cam_ns, t_imu_ns, "slow drift: " + *reason);
+    // A slow drift's velocity error is not bounded by the covariance it drifted with:
+    // widen the restart's velocity prior so that vision can pull it back.
+    const double v_std = options_.consistency.reinit_velocity_std_mps;
+    state_.P.block<3, 3>(ImuErrorIndex::kVelocity, ImuErrorIndex::kVelocity).diagonal().array() += v_std * v_std;
+    last_good_ = state_;
+    report.diverged = true;
+    return report;
+  }
   if (!suspect) last_good_ = state_;
   return report;
 }
@@ -181,13 +194,15 @@ void MsckfFilter::update(const std::vector<std::uint64_t>& ids, MsckfFrameReport
       continue;
     }
     projectLeftNullspace(J.H_f, J.H_x, J.r);
-    if (options_.chi2_gating) {
-      const double distance = mahalanobisDistance(J.H_x, J.r, state_.P, sigma2);
-      if (!(distance < options_.chi2_multiplier * gate_.threshold(static_cast<int>(J.r.size())))) {
-        ++report->features_rejected_gate;
-        tracks_.erase(id);  // an outlier track: do not try it again
-        continue;
-      }
+    const double distance = mahalanobisDistance(J.H_x, J.r, state_.P, sigma2);
+    if (options_.chi2_gating && !(distance < options_.chi2_multiplier * gate_.threshold(static_cast<int>(J.r.size())))) {
+      ++report->features_rejected_gate;
+      tracks_.erase(id);  // an outlier track: do not try it again
+      continue;
+    }
+    if (std::isfinite(distance)) {
+      report->nis_used += distance;
+      report->nis_dof += static_cast<int>(J.r.size());
     }
     rows += static_cast<int>(J.r.size());
     blocks_H.push_back(std::move(J.H_x));
@@ -240,6 +255,7 @@ void MsckfFilter::recover(TimestampNs t_cam_ns, TimestampNs t_imu_ns, const std:
   imu_first_estimate_ = state_.imu;
   last_good_ = state_;
   suspect_frames_ = 0;
+  consistency_.reset();
 }
 
 }  // namespace ssf

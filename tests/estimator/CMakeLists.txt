@@ -52,6 +52,12 @@ ssf_add_gtest(NAME estimator_msckf_simulation_test
   LINK ssf::estimator
   LABELS estimator integration)
 
+# Slow-drift detection: windowed NIS / rejection tests and the filter on a wrong extrinsic.
+ssf_add_gtest(NAME estimator_msckf_consistency_monitor_test
+  SOURCES msckf_consistency_monitor_test.cpp
+  LINK ssf::estimator
+  LABELS estimator integration)
+
 # Sliding-window estimator (estimator/optimizer/): its factors' analytic Jacobians
 # against numeric differences through the pose manifold.
 ssf_add_gtest(NAME estimator_sliding_window_factors_test
@@ -117,4 +123,12 @@ ssf_add_gtest(NAME estimator_sliding_window_health_test
 ssf_add_gtest(NAME estimator_sliding_window_learned_robustness_test
   SOURCES sliding_window_learned_robustness_test.cpp
   LINK ssf::optimizer ssf::evaluation
+  LABELS estimator integration)
+
+# Bridged IMU holes (hole-length covariance of the unknown motion, biases kept) and the
+# gyro floor of learned rotations: hand-derived covariance, preintegration bookkeeping, and
+# the hybrid with a hole every second / a drifting learned rotation against ground truth.
+ssf_add_gtest(NAME estimator_sliding_window_imu_hole_test
+  SOURCES sliding_window_imu_hole_test.cpp
+  LINK ssf::optimizer
   LABELS estimator integration)

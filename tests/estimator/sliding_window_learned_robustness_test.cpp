@@ -139,6 +139,9 @@ TEST(SlidingWindowLearnedRobustness, DriftingOverconfidentNetworkWithOutliersAnd
   auto run = [&](int consistency_frames, int* outliers) {
     SlidingWindowOptions options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kHybrid);
     options.learned.rotation_consistency_frames = consistency_frames;
+    // The consistency check in isolation (the gyro floor alone would also hold it:
+    // sliding_window_imu_hole_test.cpp).
+    options.learned.gyro_measured_rotation_variance = 0.0;
     auto source = std::make_shared<BadNetworkSource>(sim, drift, 25, 11);
     SlidingWindowEstimator estimator(options, source);
     RunnerInput input = test::simulationRunnerInput(sim);

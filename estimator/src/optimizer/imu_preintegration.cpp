@@ -20,8 +20,26 @@ ImuPreintegration::ImuPreintegration(const Eigen::Vector3d& gyro_bias, const Eig
   reset();
 }
 
+PreintegrationCovariance holeMotionCovariance(double hole_s, double accel_norm, const ImuHoleModel& model) {
+  const double t = hole_s;
+  const double qw2 = model.angular_acceleration_density * model.angular_acceleration_density;
+  const double qa2 = model.jerk_density * model.jerk_density;
+  const double tilt2 = accel_norm * accel_norm * qw2;   // the attitude error rotates |a| into δv
+  const double t3 = t * t * t, t4 = t3 * t, t5 = t4 * t, t6 = t5 * t, t7 = t6 * t;
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  PreintegrationCovariance c = PreintegrationCovariance::Zero();
+  c.block<3, 3>(Index::kRotation, Index::kRotation) = qw2 * t3 / 3.0 * I;
+  c.block<3, 3>(Index::kVelocity, Index::kVelocity) = (qa2 * t3 / 3.0 + tilt2 * t5 / 20.0) * I;
+  c.block<3, 3>(Index::kPosition, Index::kPosition) = (qa2 * t5 / 20.0 + tilt2 * t7 / 252.0) * I;
+  const Eigen::Matrix3d vp = (qa2 * t4 / 8.0 + tilt2 * t6 / 72.0) * I;
+  c.block<3, 3>(Index::kVelocity, Index::kPosition) = vp;
+  c.block<3, 3>(Index::kPosition, Index::kVelocity) = vp;
+  return c;
+}
+
 void ImuPreintegration::reset() {
   delta_t_ = 0.0;
+  hole_time_ = 0.0;
   delta_q_.setIdentity();
   delta_v_.setZero();
   delta_p_.setZero();
@@ -37,6 +55,14 @@ void ImuPreintegration::integrate(double dt, const Eigen::Vector3d& gyro, const 
   if (!(dt > 0.0) || !std::isfinite(dt))
     throw std::invalid_argument("ImuPreintegration::integrate: dt must be finite and > 0, got " + std::to_string(dt));
   steps_.push_back(Step{dt, gyro, accel});
+  propagate(steps_.back());
+}
+
+void ImuPreintegration::integrateHole(double dt, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
+                                      const ImuHoleModel& model) {
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("ImuPreintegration::integrateHole: dt must be finite and > 0, got " + std::to_string(dt));
+  steps_.push_back(Step{dt, gyro, accel, true, model});
   propagate(steps_.back());
 }
 
@@ -119,6 +145,10 @@ void ImuPreintegration::propagate(const Step& step) {
   covariance_.bottomLeftCorner<6, 9>() = P9b.transpose();
   covariance_.block<3, 3>(Index::kGyroBias, Index::kGyroBias).diagonal().array() += var_bg;
   covariance_.block<3, 3>(Index::kAccelBias, Index::kAccelBias).diagonal().array() += var_ba;
+  if (step.hole) {
+    covariance_ += holeMotionCovariance(dt, a.norm(), step.hole_model);
+    hole_time_ += dt;
+  }
 
   // Mean (after the Jacobians, which use the rotation before the step).
   delta_p_ += dt * delta_v_ + 0.5 * dt2 * a_i;
@@ -154,7 +184,7 @@ PreintegrationCovariance ImuPreintegration::sqrtInformation() const {
 }
 
 void integrateRange(ImuPreintegration& preintegration, const std::vector<ImuSample>& samples, TimestampNs t0_ns,
-                    TimestampNs t1_ns) {
+                    TimestampNs t1_ns, const BridgedHoles* holes) {
   if (t0_ns >= t1_ns) throw std::invalid_argument("integrateRange: t0 must be before t1");
   if (samples.size() < 2 || samples.front().t_ns > t0_ns || samples.back().t_ns < t1_ns)
     throw std::invalid_argument("integrateRange: samples do not bracket [" + std::to_string(t0_ns) + ", " +
@@ -167,8 +197,16 @@ void integrateRange(ImuPreintegration& preintegration, const std::vector<ImuSamp
     const ImuSample current = next->t_ns <= t1_ns ? *next : interpolateImu(*(next - 1), *next, t1_ns);
     if (current.t_ns <= previous.t_ns)
       throw std::invalid_argument("integrateRange: samples are not strictly increasing in time");
-    preintegration.integrate(nsToSeconds(current.t_ns - previous.t_ns), 0.5 * (previous.gyro + current.gyro),
-                             0.5 * (previous.accel + current.accel));
+    const double dt = nsToSeconds(current.t_ns - previous.t_ns);
+    const Eigen::Vector3d gyro = 0.5 * (previous.gyro + current.gyro);
+    const Eigen::Vector3d accel = 0.5 * (previous.accel + current.accel);
+    // The real samples around this step (t0 / t1 may be interpolated inside a hole).
+    const bool in_hole = holes && nsToSeconds(next->t_ns - (next - 1)->t_ns) > holes->max_gap_s;
+    if (in_hole) {
+      preintegration.integrateHole(dt, gyro, accel, holes->model);
+    } else {
+      preintegration.integrate(dt, gyro, accel);
+    }
     previous = current;
   }
 }

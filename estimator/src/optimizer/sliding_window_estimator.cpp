@@ -307,7 +307,10 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
   // Preintegrate prev -> this at prev's bias; predict the new frame's state from it.
   auto preintegration = std::make_shared<ImuPreintegration>(prev.bg(), prev.ba(), options_.imu_noise);
   try {
-    integrateRange(*preintegration, imu_, prev.t_imu_ns, t_imu_ns);
+    BridgedHoles holes;
+    holes.max_gap_s = options_.max_imu_gap_s;
+    holes.model = options_.imu_hole;
+    integrateRange(*preintegration, imu_, prev.t_imu_ns, t_imu_ns, &holes);
   } catch (const std::invalid_argument& e) {
     recoverFromFailure(frame, std::string("IMU preintegration: ") + e.what());
     return;
@@ -322,8 +325,10 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
   next->imu_gap = nsToSeconds(largest_gap) > options_.max_imu_gap_s;
   if (next->imu_gap) {
     ++stats_.imu_gaps;
-    next->imu_loss = std::make_unique<ceres::ScaledLoss>(nullptr, options_.imu_gap_information_scale,
-                                                         ceres::TAKE_OWNERSHIP);
+    if (options_.imu_gap_information_scale < 1.0) {
+      next->imu_loss = std::make_unique<ceres::ScaledLoss>(nullptr, options_.imu_gap_information_scale,
+                                                           ceres::TAKE_OWNERSHIP);
+    }
   }
   {
     const double dt = preintegration->deltaTime();
@@ -351,8 +356,9 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
       next->learned_rotation_floor = rotation_consistency_->varianceFloor();
     }
     if (options_.learned.outlier_confidence > 0.0 && !next->imu_gap && !next->learned->imu_missing) {
-      if (learnedConsistentWithImu(prev, *next) ||
-          consecutive_learned_rejections_ >= options_.learned.outlier_max_consecutive) {
+      const bool consistent = learnedConsistentWithImu(prev, *next);
+      recent_learned_failures_.push_back(!consistent);
+      if (consistent || consecutive_learned_rejections_ >= options_.learned.outlier_max_consecutive) {
         consecutive_learned_rejections_ = 0;
       } else {
         ++consecutive_learned_rejections_;
@@ -361,12 +367,36 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
       }
     }
   }
+  std::optional<std::string> divergence;
+  if (options_.failure.learned_divergence_frames > 0) {
+    while (recent_learned_failures_.size() > static_cast<std::size_t>(options_.failure.learned_divergence_frames)) {
+      recent_learned_failures_.pop_front();
+    }
+    const auto failed = std::count(recent_learned_failures_.begin(), recent_learned_failures_.end(), true);
+    if (failed >= options_.failure.learned_divergence_rejections) {
+      divergence = std::to_string(failed) + " of the last " + std::to_string(recent_learned_failures_.size()) +
+                   " learned measurements contradict the IMU prediction (divergence)";
+    }
+  }
   const bool finite_prediction = Eigen::Map<const Eigen::VectorXd>(next->pose.data(), kPoseSize).allFinite() &&
                                  Eigen::Map<const Eigen::VectorXd>(next->speed_bias.data(), kSpeedBiasSize).allFinite();
+  const TimestampNs prev_t_cam_ns = prev.t_cam_ns;
+  const Eigen::Quaterniond prev_q_W_B = prev.T_W_B().rotation();
   addObservations(*next, frame.observations);
   window_.push_back(std::move(next));
   if (!finite_prediction) {
     recoverFromFailure(frame, "non-finite IMU prediction");
+    return;
+  }
+  if (divergence) {
+    recent_learned_failures_.clear();
+    // The diverged state's velocity is what went wrong: take the network's over this pair.
+    std::optional<Eigen::Vector3d> v_W;
+    if (frame.learned && frame.learned->t_prev_ns == prev_t_cam_ns && frame.learned->T_prev_curr.translation().allFinite()) {
+      const double dt = nsToSeconds(frame.learned->t_curr_ns - frame.learned->t_prev_ns);
+      if (dt > 0.0) v_W = prev_q_W_B * (frame.learned->T_prev_curr.translation() / dt);
+    }
+    recoverFromFailure(frame, *divergence, v_W);
     return;
   }
 
@@ -409,7 +439,15 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
 Vector6d SlidingWindowEstimator::learnedVariance(const WindowFrame& frame) const {
   Vector6d variance = effectiveLearnedVariance(*frame.learned, options_.learned);
   if (frame.learned_rotation_floor) variance.tail<3>() = variance.tail<3>().cwiseMax(*frame.learned_rotation_floor);
+  if (gyroMeasured(frame)) {
+    variance.tail<3>() = variance.tail<3>().cwiseMax(
+        Eigen::Vector3d::Constant(options_.learned.gyro_measured_rotation_variance));
+  }
   return variance;
+}
+
+bool SlidingWindowEstimator::gyroMeasured(const WindowFrame& frame) const {
+  return !frame.imu_gap && !frame.imu_gated && options_.learned.gyro_measured_rotation_variance > 0.0;
 }
 
 bool SlidingWindowEstimator::learnedConsistentWithImu(const WindowFrame& prev, const WindowFrame& frame) const {
@@ -481,6 +519,7 @@ SlidingWindowEstimator::SolveResult SlidingWindowEstimator::solve(
       {
         const Eigen::Vector3d predicted = effectiveLearnedVariance(*frame.learned, options_.learned).tail<3>();
         if ((variance.tail<3>().array() > predicted.array()).any()) ++stats_.rotation_floored;
+        if (gyroMeasured(frame)) ++stats_.gyro_measured_rotations;
         stats_.rotation_inflation_log += (variance.tail<3>().array() / predicted.array()).log().mean();
       }
       owned_costs.push_back(std::make_unique<RelativePoseFactor>(frame.learned->T_prev_curr,
@@ -584,7 +623,7 @@ bool SlidingWindowEstimator::gateImu() {
         if (!(value <= options_.imu_gate_ratio * median)) {
           WindowFrame& frame = *window_[k];
           frame.imu_gated = true;
-          frame.imu_loss = std::make_unique<ceres::ScaledLoss>(nullptr, options_.imu_gap_information_scale, ceres::TAKE_OWNERSHIP);
+          frame.imu_loss = std::make_unique<ceres::ScaledLoss>(nullptr, options_.imu_gated_information_scale, ceres::TAKE_OWNERSHIP);
           ++stats_.gated_imu;
           removed = true;
         }
@@ -845,10 +884,12 @@ void SlidingWindowEstimator::dropOldestFrame(bool features_marginalized) {
   window_.pop_front();
 }
 
-void SlidingWindowEstimator::recoverFromFailure(const PendingFrame& frame, const std::string& reason) {
+void SlidingWindowEstimator::recoverFromFailure(const PendingFrame& frame, const std::string& reason,
+                                                const std::optional<Eigen::Vector3d>& velocity_W) {
   diagnostics_.failures.push_back({frame.t_cam_ns, reason});
   const TimestampNs t_imu_ns = frame.t_cam_ns + secondsToNs(options_.time_offset_s);
   ImuState state = last_good_ ? *last_good_ : ImuState{};
+  if (velocity_W && velocity_W->allFinite()) state.v_W = *velocity_W;
   // Constant-velocity extrapolation: the IMU may be what failed.
   const double dt = std::max(0.0, nsToSeconds(t_imu_ns - state.t_ns));
   if (!state.v_W.allFinite() || state.v_W.norm() > options_.failure.max_speed_mps) state.v_W.setZero();
@@ -889,6 +930,7 @@ EstimatorDiagnostics SlidingWindowEstimator::diagnostics() const {
     d.counters["learned_rotation_mean_inflation"] =
         std::exp(stats_.rotation_inflation_log / static_cast<double>(stats_.learned_factors));
   }
+  d.counters["learned_gyro_measured_rotations"] = static_cast<double>(stats_.gyro_measured_rotations);
   d.counters["window_size"] = static_cast<double>(options_.window_size);
   if (stats_.frontend_calls > 0) d.timings_ms["frontend"] = stats_.frontend_ms / static_cast<double>(stats_.frontend_calls);
   if (stats_.learned_calls > 0) d.timings_ms["learned"] = stats_.learned_ms / static_cast<double>(stats_.learned_calls);

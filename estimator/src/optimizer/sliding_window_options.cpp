@@ -12,6 +12,13 @@ std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
   if (!(o.marginalization_eigenvalue_epsilon > 0.0 && o.marginalization_eigenvalue_epsilon < 1.0)) {
     return fail("marginalization_eigenvalue_epsilon", "must be in (0, 1)");
   }
+  if (o.failure.learned_divergence_frames < 0) return fail("failure.learned_divergence_frames", "must be >= 0");
+  if (o.failure.learned_divergence_rejections < 1) return fail("failure.learned_divergence_rejections", "must be >= 1");
+  if (!(o.imu_gated_information_scale > 0.0 && o.imu_gated_information_scale <= 1.0)) {
+    return fail("imu_gated_information_scale", "must be in (0, 1]");
+  }
+  if (!(o.imu_hole.angular_acceleration_density >= 0.0)) return fail("imu_hole.angular_acceleration_density", "must be >= 0");
+  if (!(o.imu_hole.jerk_density >= 0.0)) return fail("imu_hole.jerk_density", "must be >= 0");
   if (!(o.imu_gate_ratio >= 0.0)) return fail("imu_gate_ratio", "must be >= 0");
   if (o.solver.max_iterations < 1) return fail("solver.max_iterations", "must be >= 1");
   if (!(o.solver.max_solver_time_s > 0.0)) return fail("solver.max_solver_time_s", "must be > 0");
@@ -27,6 +34,7 @@ std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
   if (!(l.gate_exponent > 0.0)) return fail("learned.gate_exponent", "must be > 0");
   if (!(l.loss.scale > 0.0)) return fail("learned.loss_scale", "must be > 0");
   if (l.rotation_consistency_frames < 0) return fail("learned.rotation_consistency_frames", "must be >= 0");
+  if (!(l.gyro_measured_rotation_variance >= 0.0)) return fail("learned.gyro_measured_rotation_variance", "must be >= 0");
   if (l.rotation_consistency_min_samples < 1) return fail("learned.rotation_consistency_min_samples", "must be >= 1");
   if (!(l.outlier_confidence >= 0.0 && l.outlier_confidence < 1.0)) return fail("learned.outlier_confidence", "must be in [0, 1)");
   if (!(l.outlier_velocity_std_mps > 0.0)) return fail("learned.outlier_velocity_std_mps", "must be > 0");

@@ -73,6 +73,7 @@ class MsckfEstimator final : public Estimator {
   double frontend_ms_ = 0.0, filter_ms_ = 0.0;
   std::size_t frontend_calls_ = 0, filter_calls_ = 0;
   double features_observed_ = 0.0, features_used_ = 0.0, features_rejected_ = 0.0, features_failed_triangulation_ = 0.0;
+  double nis_used_ = 0.0, nis_dof_ = 0.0;  ///< accepted features' NIS and its degrees of freedom, summed
   double relative_pose_ms_ = 0.0;
   std::size_t relative_pose_calls_ = 0, relative_pose_applied_ = 0, relative_pose_rejected_ = 0, relative_pose_skipped_ = 0;
   std::size_t failures_seen_ = 0;        ///< filter failures already answered with a source reset

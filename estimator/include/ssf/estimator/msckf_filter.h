@@ -13,8 +13,10 @@
 //     is over-full, with tracks seen by the oldest clone; then marginalize it.
 // Features used in an update are removed, so no measurement is used twice.
 //
-// Divergence (checked after propagation and after the update, and declared when the
-// gate rejects most features for several frames in a row) is recorded as a
+// Divergence (checked after propagation and after the update, declared when the
+// gate rejects most features for several frames in a row, and declared when the
+// innovations over a window of frames are inconsistent with the covariance: slow
+// drift, msckf_consistency_monitor.h) is recorded as a
 // FailureEvent and followed by re-initialization from the last healthy state (a
 // suspect frame, whose gate rejected most features, does not count as healthy):
 // its pose extrapolated at constant velocity to the current time, biases kept, the
@@ -30,6 +32,7 @@
 
 #include "ssf/estimator/estimator.h"
 #include "ssf/estimator/feature_observation.h"
+#include "ssf/estimator/msckf_consistency_monitor.h"
 #include "ssf/estimator/msckf_options.h"
 #include "ssf/estimator/msckf_relative_pose_update.h"
 #include "ssf/estimator/msckf_state.h"
@@ -46,6 +49,8 @@ struct MsckfFrameReport {
   int features_rejected_gate = 0;    ///< failed the chi-square test
   int features_failed_triangulation = 0;
   int measurement_rows = 0;          ///< after nullspace projection, before compression
+  double nis_used = 0.0;             ///< sum of the used features' normalized innovation squared r^T S^-1 r [-]
+  int nis_dof = 0;                   ///< their degrees of freedom (rows after nullspace projection) [-]
   bool diverged = false;             ///< a failure was detected (and the filter re-initialized)
 };
 
@@ -94,6 +99,7 @@ class MsckfFilter {
   std::deque<ImuSample> imu_;                           ///< samples from just before the state time on
   std::unordered_map<std::uint64_t, FeatureTrack> tracks_;
   ChiSquareGate gate_;
+  MsckfConsistencyMonitor consistency_;                 ///< slow-drift detection over a window of updates
   std::vector<FailureEvent> failures_;
   std::size_t dropped_imu_samples_ = 0;
   int suspect_frames_ = 0;                              ///< consecutive frames whose gate rejected most features

@@ -35,6 +35,36 @@ struct MsckfDivergenceOptions {
   double reinit_covariance_inflation = 10.0;  ///< initial variances are multiplied by this at re-initialization [-]
 };
 
+/// Slow-drift detection from the visual updates' innovations over a sliding window
+/// (msckf_consistency_monitor.h): fires when the window's pooled NIS or the gate's
+/// rejected share is implausible for a consistent filter; the filter then reports a
+/// failure and re-initializes like any other divergence. Defaults measured on the
+/// rendered 60 s runs (mav/car/handheld, tools/msckf_figures.sh): the largest clean
+/// 5 s window has NIS/dof 0.036-0.055 and 1.5-1.9x the run's median; drifting runs
+/// of the `all` preset (car seeds 1, 2; handheld 1-3) reach 5-8x.
+struct MsckfConsistencyOptions {
+  bool enabled = true;              ///< run the checks
+  double window_s = 5.0;            ///< frames pooled over this much camera time [s]
+  int min_dof = 50;                 ///< a NIS test needs this many pooled degrees of freedom [-]
+  double nis_false_alarm = 1e-6;    ///< absolute test: NIS above the chi-square(dof) quantile 1 - this fires [-]
+  /// Relative test: a window whose NIS/dof exceeds this times the median NIS/dof of the
+  /// windows since (re)initialization fires (0: off). Needed because pixel_noise_px is
+  /// conservative (0.7 px against the ~0.09 px the KLT front end delivers on rendered
+  /// data), so a healthy window's NIS/dof is ~0.02-0.06, far below the absolute test. [-]
+  double max_nis_ratio = 4.0;
+  int min_reference_frames = 100;   ///< the relative test needs this many earlier windows [-]
+  /// Rejected / gated features over the window above this fires (1: off). A consistent
+  /// filter's gate rejects 1 - chi2_confidence (5 %) plus the front end's outliers;
+  /// clean rendered runs: at most 1.2 %. [-]
+  double max_rejected_share = 0.5;
+  int min_gated = 50;               ///< the rejection test needs this many gated features in the window [-]
+  /// Added to the velocity std of the state re-initialized after a slow drift [m/s]: its
+  /// velocity error is not bounded by the covariance it drifted with (car, `all` seed 2:
+  /// 2 m/s error against a 0.1 m/s std at detection). Measured there: 1 m/s gives t_rel
+  /// 11.8 % where the plain re-initialization gives 31.4 % (no detection: 23.7 %).
+  double reinit_velocity_std_mps = 1.0;
+};
+
 /// The learned relative-pose update between consecutive clones (msckf_relative_pose_update.h).
 struct MsckfRelativePoseOptions {
   double variance_scale = 1.0;                ///< multiplies the measurement's variance [-]
@@ -54,7 +84,11 @@ struct MsckfOptions {
   /// Feature measurement std [px]. 0.7 with the KLT front end's affine anchor refinement
   /// (its track error against ground truth at 256x128: median 0.10 px at 10 frames of age,
   /// p90 0.36 px); measured (60 s 256x128 seed 1, ground-truth start, t_rel posyaw):
-  /// MAV 0.77 -> 0.71 %, car 1.13 -> 0.95 % against 1.0 px.
+  /// MAV 0.77 -> 0.71 %, car 1.13 -> 0.95 % against 1.0 px. Deliberately conservative:
+  /// the KLT error that survives triangulation with the true poses is 0.090 px RMS on
+  /// rendered MAV data (bench/msckf_rendered_bench.cpp), so the rendered Monte-Carlo
+  /// NEES is pessimistic (4.18, band [4.58, 7.61]); the measured 0.09 px gives 7.90 and
+  /// worse drift (car 0.95 -> 3.47 %), the errors being heavy-tailed and track-correlated.
   double pixel_noise_px = 0.7;
   double focal_length_px = 460.0;      ///< converts pixel noise to normalized coordinates [px]
   bool chi2_gating = true;             ///< reject features whose projected residual fails the chi-square test
@@ -75,6 +109,7 @@ struct MsckfOptions {
   /// Only the IMU-state entries are used; the calibration priors come from initial_std.
   MsckfInitialStd known_state_initial_std{0.001, 0.001, 0.001, 0.01, 0.0002, 0.05, 0.01, 0.01, 0.005};
   MsckfDivergenceOptions divergence;     ///< divergence detection and recovery
+  MsckfConsistencyOptions consistency;   ///< slow-drift detection (innovation consistency)
   MsckfRelativePoseOptions relative_pose;  ///< used only when relative-pose measurements are fed (msckf-learned)
 
   double normalizedNoise() const { return pixel_noise_px / focal_length_px; }  ///< [normalized units]

@@ -28,6 +28,11 @@
 //   ΔR(b) ≈ ΔR Exp(∂R/∂bg δbg),  Δv(b) ≈ Δv + ∂v/∂bg δbg + ∂v/∂ba δba,  Δp likewise.
 // When the estimate moves far from b̄ (`biasChangeExceeds`), `repropagate` re-integrates
 // the stored readings at the new linearization point.
+//
+// Bridged holes (ImuHoleModel): readings interpolated across a hole say nothing about the
+// motion inside it, so a step that bridges one adds the covariance of the unknown motion
+// (holeMotionCovariance) to the delta rows; the bias random walk keeps its normal noise
+// (biases do not jump in a hole).
 #include <vector>
 
 #include <Eigen/Core>
@@ -57,6 +62,32 @@ struct RepropagationThresholds {
   double accel_bias_change = 0.1;   ///< [m/s^2] |ba - b̄a|
 };
 
+/// The unknown motion inside an IMU hole: the true angular rate and specific force depart
+/// from the interpolated readings as random walks (Brownian motion from the hole's start,
+/// an upper bound on the bridge pinned at both ends) with these densities. Integrated
+/// once and twice over a hole of length τ (k-fold integrated Brownian motion, variance
+/// q² τ^(2k+1) / ((k!)² (2k+1))), per axis:
+///   var δθ = q_ω² τ³/3
+///   var δv = q_a² τ³/3 + |a|² q_ω² τ⁵/20        (|a| the specific force: tilt error)
+///   var δp = q_a² τ⁵/20 + |a|² q_ω² τ⁷/252
+///   cov(δv, δp) = q_a² τ⁴/8 + |a|² q_ω² τ⁶/72
+/// (the δθ–δv cross terms are left out: the rest stays positive semi-definite).
+/// The information of a bridged window thus falls with the hole's length (as τ⁻³ and
+/// faster), where one global scale on all 15 dims treated a 10 ms and a 100 ms hole alike
+/// and let the biases jump.
+/// Defaults measured on the real EuRoC flights V1_03_difficult / V2_02_medium (../shared/data,
+/// the most agile here): RMS change of a reading over a 50-100 ms lag / √lag, per axis, is
+/// 0.58-0.69 rad/s per √s (gyro) and 4.1-7.8 m/s² per √s (accelerometer, vibration included);
+/// the simulated profiles stay below (hand-held 0.3 / 3.8, car 0.06 / 0.6, MAV 0.03 / 0.2).
+struct ImuHoleModel {
+  double angular_acceleration_density = 0.7;  ///< q_ω [rad/s² /√Hz] (rad/s per √s)
+  double jerk_density = 6.0;                  ///< q_a [m/s³ /√Hz] (m/s² per √s)
+};
+
+/// Covariance (15x15, PreintegrationIndex order, zero bias rows) the unknown motion of a
+/// hole of length hole_s [s] adds, for a specific force of norm accel_norm [m/s²].
+PreintegrationCovariance holeMotionCovariance(double hole_s, double accel_norm, const ImuHoleModel& model);
+
 class ImuPreintegration {
  public:
   /// Starts an empty preintegration (Δt = 0, ΔR = I, zero covariance) at the bias
@@ -67,6 +98,13 @@ class ImuPreintegration {
   /// constant over it. Updates deltas, bias Jacobians and covariance; keeps the reading
   /// for `repropagate`. Throws std::invalid_argument when dt <= 0 or not finite.
   void integrate(double dt, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel);
+
+  /// Like `integrate` for a step that bridges an IMU hole: after the step the covariance
+  /// gains holeMotionCovariance(dt, |accel − b̄a|, model) (kept for `repropagate`).
+  void integrateHole(double dt, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, const ImuHoleModel& model);
+
+  /// Total bridged-hole time integrated so far [s].
+  double holeTime() const { return hole_time_; }
 
   /// Re-integrates every stored step at the new bias linearization point.
   void repropagate(const Eigen::Vector3d& gyro_bias, const Eigen::Vector3d& accel_bias);
@@ -114,6 +152,8 @@ class ImuPreintegration {
     double dt;
     Eigen::Vector3d gyro;
     Eigen::Vector3d accel;
+    bool hole = false;
+    ImuHoleModel hole_model{};
   };
   void reset();
   void propagate(const Step& step);
@@ -123,6 +163,7 @@ class ImuPreintegration {
   std::vector<Step> steps_;
 
   double delta_t_ = 0.0;
+  double hole_time_ = 0.0;
   Eigen::Quaterniond delta_q_;
   Eigen::Vector3d delta_v_, delta_p_;
   Eigen::Matrix3d dR_dbg_, dv_dbg_, dv_dba_, dp_dbg_, dp_dba_;
@@ -133,7 +174,13 @@ class ImuPreintegration {
 /// readings are interpolated linearly at t0 and t1, and each interval between
 /// consecutive readings is one `integrate` step with the mean of its end readings.
 /// Samples must be sorted and bracket [t0, t1] (t0 < t1); throws std::invalid_argument otherwise.
+/// With `hole`, a step whose two bracketing samples are more than max_gap_s apart is
+/// integrated with `integrateHole` (the part of the hole inside [t0, t1]).
+struct BridgedHoles {
+  double max_gap_s = 0.03;   ///< larger sample spacing is a hole [s]
+  ImuHoleModel model;
+};
 void integrateRange(ImuPreintegration& preintegration, const std::vector<ImuSample>& samples, TimestampNs t0_ns,
-                    TimestampNs t1_ns);
+                    TimestampNs t1_ns, const BridgedHoles* holes = nullptr);
 
 }  // namespace ssf::optimizer

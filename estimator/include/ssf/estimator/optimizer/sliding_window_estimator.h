@@ -19,12 +19,14 @@
 //  - a missing frame adds a frame with only its IMU factor (and a learned factor, if
 //    any, inflated by image_missing_variance_scale) and still records a pose;
 //  - a hole in the IMU stream longer than max_imu_gap_s is bridged by interpolated
-//    readings, its IMU factor keeping imu_gap_information_scale of its information; the
+//    readings, its IMU factor's motion part getting the covariance of the unknown motion
+//    in the hole (imu_hole, growing with the hole's length; biases keep theirs); the
 //    learned factor of that interval is inflated by imu_missing_variance_scale when the
 //    network saw the missing window; non-finite, out-of-order or implausible samples are dropped;
 //  - learned rotations are calibrated against the gyroscope (LearnedResidualOptions::
 //    rotation_consistency_frames): their variance is at least what their disagreement
-//    with the preintegrated rotation shows, a drift counted as correlated;
+//    with the preintegrated rotation shows, a drift counted as correlated; where the gyro
+//    measured the pair they are floored further (gyro_measured_rotation_variance);
 //  - a learned measurement that fails a chi-square test at the IMU prediction of its frame
 //    (LearnedResidualOptions::outlier_confidence) is left out;
 //  - visual gating after a first solve (VisualResidualOptions::chi2_gating): tracks failing
@@ -132,12 +134,17 @@ class SlidingWindowEstimator final : public Estimator {
   void rejectOutlierTracks();
   void marginalizeOldest(const std::vector<Residual>& residuals);
   void dropOldestFrame(bool features_marginalized);
-  void recoverFromFailure(const PendingFrame& frame, const std::string& reason);
+  /// Reports `reason` and restarts the window at the last good state (its velocity replaced
+  /// by velocity_W when given), extrapolated to `frame`.
+  void recoverFromFailure(const PendingFrame& frame, const std::string& reason,
+                          const std::optional<Eigen::Vector3d>& velocity_W = std::nullopt);
   void trimImuBuffer();
   ImuState frameState(const WindowFrame& frame) const;
   bool triangulateTrack(Track& track);
   /// The variance a window frame's learned factor is whitened with (weighting + rotation floor).
   Vector6d learnedVariance(const WindowFrame& frame) const;
+  /// The pair's IMU window is complete and trusted: gyro_measured_rotation_variance applies.
+  bool gyroMeasured(const WindowFrame& frame) const;
   /// Whether `frame`'s learned measurement passes the outlier test at its IMU prediction from `prev`.
   bool learnedConsistentWithImu(const WindowFrame& prev, const WindowFrame& frame) const;
   void recordPose(const PendingFrame& frame);
@@ -163,6 +170,7 @@ class SlidingWindowEstimator final : public Estimator {
   std::vector<RelativePoseMeasurement> learned_log_;
   std::unique_ptr<LearnedRotationConsistency> rotation_consistency_;   ///< null when disabled
   int consecutive_learned_rejections_ = 0;
+  std::deque<bool> recent_learned_failures_;   ///< outlier-test outcomes of recent frames (true = failed)
 
   Trajectory trajectory_;
   EstimatorDiagnostics diagnostics_;
@@ -174,6 +182,7 @@ class SlidingWindowEstimator final : public Estimator {
     std::size_t rotation_floored = 0;      ///< learned factors whose rotation variance the gyro check raised
     std::size_t learned_rejected = 0;      ///< learned measurements left out as gross outliers
     double rotation_inflation_log = 0.0;   ///< Σ log(σ²_used / σ²_predicted), mean over axes
+    std::size_t gyro_measured_rotations = 0;   ///< learned factors whose rotation the gyro floor weakened
 
     double frontend_ms = 0.0, learned_ms = 0.0, solve_ms = 0.0, marginalization_ms = 0.0;
     std::size_t frontend_calls = 0, learned_calls = 0;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "ssf/estimator/imu.h"
+#include "ssf/estimator/optimizer/imu_preintegration.h"
 #include "ssf/estimator/se3.h"
 #include "ssf/estimator/static_initializer.h"
 #include "ssf/estimator/triangulation.h"
@@ -79,6 +80,18 @@ struct LearnedResidualOptions {
   /// errors do). A consistent, drift-free network keeps its weight. 0 disables [-].
   int rotation_consistency_frames = 40;
   int rotation_consistency_min_samples = 5;       ///< pairs before the floor applies [-] >= 1
+  /// Learned rotations of pairs the gyroscope measured (complete IMU window, not gated)
+  /// get at least this variance per axis [rad²] (σ = 0.1 rad = 5.7°); 0 disables. Why: there
+  /// the gyro's relative rotation is ~100x more precise than the network's, so the learned
+  /// rotation adds no rotation information, and what it adds to the gyro bias is corrupted
+  /// by its time-correlated errors, which the consistency floor above only partly absorbs:
+  /// measured on the simulated car (replays of the shipped soft network), the learned
+  /// rotation's drift tilted the attitude, gravity leaked into the velocity and hybrid-soft's
+  /// per-frame translation error (0.104 m) ended worse than the network's own (0.083 m);
+  /// with this floor 0.034 m. At 100x the networks' per-pair σ² (0.1-0.3°) the learned
+  /// rotation keeps < 1e-4 of its information. Pairs the gyro did not measure (bridged
+  /// holes, gated windows) keep the network's rotation variance: there it is the measurement.
+  double gyro_measured_rotation_variance = 1e-2;
   /// Gross outliers: a measurement whose residual at the IMU prediction of the new frame
   /// (from the previous frame's solved state) fails the χ²(6) test at `outlier_confidence`
   /// is left out of the window. Covariance of the test: the weighted measurement variance
@@ -138,6 +151,16 @@ struct FailureDetectionOptions {
   /// `starvation_min_observed` features but kept fewer than `starvation_min_tracks` in the
   /// solve after gating (the state no longer explains the images) [-].
   int max_starved_frames = 20;
+  /// Hybrid divergence: at least `learned_divergence_rejections` of the learned measurements
+  /// of the last `learned_divergence_frames` frames failed the outlier test at the IMU
+  /// prediction (LearnedResidualOptions::outlier_confidence). One network output far off is
+  /// an outlier; most of them in a row say the state, not the network, has left the truth
+  /// (measured on replays of the shipped networks: <= 2 rejections per run on a state that
+  /// holds, 66 in a run that drifted 10 m). The window re-initializes with the velocity of
+  /// the newest learned translation (the last good state's velocity is the diverged one).
+  /// 0 disables [-].
+  int learned_divergence_frames = 20;
+  int learned_divergence_rejections = 10;   ///< [-] >= 1
   int starvation_min_observed = 20;
   int starvation_min_tracks = 5;
 };
@@ -153,16 +176,23 @@ struct SlidingWindowOptions {
   double time_offset_s = 0.0;          ///< td, t_imu = t_cam + td (fixed) [s]
 
   double max_imu_gap_s = 0.03;         ///< a larger hole between IMU samples is a missing IMU window [s]
-  /// The IMU factor bridging a hole keeps this share of its information [-]. Small because
-  /// interpolated readings across a 50 ms hole on an agile platform are off by ~1 m/s²
-  /// (tens of the factor's σ even at 0.01): measured on the simulated MAV under `all`, 0.01
-  /// let the bridged windows tilt the attitude (hybrid-soft 68 m off after 20 s from
-  /// missing_imu alone), 1e-4 keeps it within a few metres.
-  double imu_gap_information_scale = 1e-4;
+  /// The unknown motion inside a bridged hole (imu_preintegration.h, ImuHoleModel): the
+  /// preintegrated rotation / velocity / position of such a window get a covariance that
+  /// grows with the hole's length (τ³ and faster), the bias random walk keeps its normal
+  /// information. Defaults bound an agile platform (measured on real EuRoC flights, see
+  /// ImuHoleModel); slower platforms only lose information they did not have. Replaces one global scale on the
+  /// whole 15-dim information (1e-4), which either let the biases jump in a hole (the MAV
+  /// diverged under `all`) or kept too much of a long hole (1e-6 hurt the car).
+  ImuHoleModel imu_hole;
+  /// Extra share of its information the IMU factor bridging a hole keeps, on top of the
+  /// hole model [-] in (0, 1]; 1 = the model alone.
+  double imu_gap_information_scale = 1.0;
+  /// Share of its information an IMU factor that failed the imu_gate_ratio test keeps [-] in
+  /// (0, 1]: a misaligned or shifted window is wrong as a whole, biases included.
+  double imu_gated_information_scale = 1e-4;
   /// An IMU factor whose whitened χ² after the first solve exceeds this many times the median
-  /// of the window's IMU factors is treated like a bridged hole (imu_gap_information_scale)
-  /// from then on: a misaligned or shifted IMU window the images contradict (issue 9,
-  /// --degrade all). 0 disables [-]. Relative, not a χ²(15) quantile: on `ssf simulate`
+  /// of the window's IMU factors is down-weighted (imu_gated_information_scale) from then
+  /// on: a misaligned or shifted IMU window the other factors contradict (issue 9, --degrade all). 0 disables [-]. Relative, not a χ²(15) quantile: on `ssf simulate`
   /// datasets the factors' χ² is ~1e-3 (median), far below 15 (the calibration's IMU noise
   /// overstates the real one), while on a consistent noise model it is ~15.
   double imu_gate_ratio = 50.0;
