@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bench_data.h"
 #include "ssf/datasets/euroc.h"
 #include "ssf/frontends/epipolar_ransac.h"
 #include "ssf/frontends/grid_detector.h"
@@ -40,9 +41,7 @@ struct Clip {
 };
 
 fs::path excerpt() {
-  const char* env = std::getenv("SSF_SHARED_DATA");
-  const fs::path data = env ? fs::path(env) : fs::path(SSF_SHARED_DATA_DIR);
-  return data / "euroc" / "V1_01_easy_excerpt";
+  return ssf::bench::sharedDataDir() / "euroc" / "V1_01_easy_excerpt";
 }
 
 const Clip& stillClip() {

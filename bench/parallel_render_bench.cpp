@@ -12,6 +12,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_data.h"
 #include "ssf/datasets/sensor_yaml.h"
 #include "ssf/simulator/real_motion.h"
 #include "ssf/simulator/simulation_config.h"
@@ -21,21 +22,18 @@ namespace {
 namespace fs = std::filesystem;
 using namespace ssf::simulator;
 
-fs::path dataDir() {
-  if (const char* env = std::getenv("SSF_SHARED_DATA")) return env;
-  return SSF_SHARED_DATA_DIR;
-}
-fs::path configDir() { return fs::path(SSF_SOURCE_DIR) / "config" / "simulator"; }
+using ssf::bench::sharedDataDir;
+using ssf::bench::simulatorConfigDir;
 
 void BM_RenderKitti05Threads(benchmark::State& state) {
-  const fs::path poses = dataDir() / "kitti_odometry_poses";
+  const fs::path poses = sharedDataDir() / "kitti_odometry_poses";
   if (!fs::exists(poses / "05.txt")) {
     state.SkipWithError("KITTI 05 poses not found");
     return;
   }
   KittiDriveOptions options;
-  options.camera = ssf::readCameraSensorYaml(configDir() / "kitti_cam0.yaml");
-  options.render = loadSimulationConfig(configDir() / "car.yaml").render;  // 620x188 default size
+  options.camera = ssf::readCameraSensorYaml(simulatorConfigDir() / "kitti_cam0.yaml");
+  options.render = loadSimulationConfig(simulatorConfigDir() / "car.yaml").render;  // 620x188 default size
   options.render.threads = static_cast<int>(state.range(0));
   const KittiDriveSimulation simulation(readKittiPoses(poses / "05.txt", poses / "times_05.txt"), options);
   std::size_t frame = 0;

@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_data.h"
 #include "ssf/datasets/euroc.h"
 
 namespace fs = std::filesystem;
@@ -17,9 +18,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path excerpt() {
-  const char* env = std::getenv("SSF_SHARED_DATA");
-  const fs::path data = env ? fs::path(env) : fs::path(SSF_SHARED_DATA_DIR);
-  return data / "euroc" / "V1_01_easy_excerpt";
+  return ssf::bench::sharedDataDir() / "euroc" / "V1_01_easy_excerpt";
 }
 
 /// A folder holding only imu0/ and state_groundtruth_estimate0/ of the excerpt (symlinks),

@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_data.h"
 #include "ssf/datasets/sensor_yaml.h"
 #include "ssf/simulator/real_motion.h"
 #include "ssf/simulator/simulation_config.h"
@@ -19,23 +20,20 @@ namespace {
 namespace fs = std::filesystem;
 using namespace ssf::simulator;
 
-fs::path dataDir() {
-  if (const char* env = std::getenv("SSF_SHARED_DATA")) return env;
-  return SSF_SHARED_DATA_DIR;
-}
-fs::path configDir() { return fs::path(SSF_SOURCE_DIR) / "config" / "simulator"; }
+using ssf::bench::sharedDataDir;
+using ssf::bench::simulatorConfigDir;
 
 void BM_RenderKitti05(benchmark::State& state) {
-  const fs::path poses = dataDir() / "kitti_odometry_poses";
+  const fs::path poses = sharedDataDir() / "kitti_odometry_poses";
   if (!fs::exists(poses / "05.txt")) {
     state.SkipWithError("KITTI 05 poses not found");
     return;
   }
   KittiDriveOptions options;
-  options.camera = ssf::readCameraSensorYaml(configDir() / "kitti_cam0.yaml");
+  options.camera = ssf::readCameraSensorYaml(simulatorConfigDir() / "kitti_cam0.yaml");
   options.width = static_cast<int>(state.range(0));
   options.height = static_cast<int>(state.range(1));
-  options.render = loadSimulationConfig(configDir() / "car.yaml").render;
+  options.render = loadSimulationConfig(simulatorConfigDir() / "car.yaml").render;
   const KittiDriveSimulation simulation(readKittiPoses(poses / "05.txt", poses / "times_05.txt"), options);
   std::size_t frame = 0;
   for (auto _ : state) {
@@ -46,16 +44,16 @@ void BM_RenderKitti05(benchmark::State& state) {
 }
 
 void BM_RenderEurocV1_02(benchmark::State& state) {
-  const fs::path flight = dataDir() / "euroc" / "V1_02_medium_imu_gt";
+  const fs::path flight = sharedDataDir() / "euroc" / "V1_02_medium_imu_gt";
   if (!fs::exists(flight)) {
     state.SkipWithError("EuRoC V1_02 not found");
     return;
   }
   EurocFlightOptions options;
-  options.camera = ssf::readCameraSensorYaml(configDir() / "euroc_cam0.yaml");
+  options.camera = ssf::readCameraSensorYaml(simulatorConfigDir() / "euroc_cam0.yaml");
   options.width = static_cast<int>(state.range(0));
   options.height = static_cast<int>(state.range(1));
-  options.render = loadSimulationConfig(configDir() / "mav.yaml").render;
+  options.render = loadSimulationConfig(simulatorConfigDir() / "mav.yaml").render;
   const EurocFlightSimulation simulation(flight, options);
   std::size_t frame = 0;
   for (auto _ : state) {

@@ -91,6 +91,16 @@ std::vector<std::size_t> KltTracker::refineAgainstAnchors(const FlowPyramid& pyr
   std::vector<unsigned char> pass(kept.size(), 1);
   const double max_correction2 = options_.anchor_max_correction_px * options_.anchor_max_correction_px;
   const double border = options_.border_px;
+  // A failed refinement re-anchors the track on the current frame, or drops it.
+  auto refinementFailed = [&](std::size_t j) {
+    if (options_.anchor_reanchor_on_failure) {
+      reanchor[j] = 1;
+      ++stats.reanchored;
+    } else {
+      pass[j] = 0;
+      ++stats.rejected_anchor;
+    }
+  };
   std::size_t begin = 0;
   while (begin < order.size()) {
     const std::uint64_t anchor_frame = previous_anchors_[kept[order[begin]]].frame;
@@ -113,12 +123,8 @@ std::vector<std::size_t> KltTracker::refineAgainstAnchors(const FlowPyramid& pyr
         if (ok) {
           points[j] = cv::Point2f(static_cast<float>(fit.centre.x()), static_cast<float>(fit.centre.y()));
           deformations[j] = fit.A;
-        } else if (options_.anchor_reanchor_on_failure) {
-          reanchor[j] = 1;
-          ++stats.reanchored;
         } else {
-          pass[j] = 0;
-          ++stats.rejected_anchor;
+          refinementFailed(j);
         }
       }
     } else if (anchor != nullptr) {
@@ -136,12 +142,8 @@ std::vector<std::size_t> KltTracker::refineAgainstAnchors(const FlowPyramid& pyr
                         camera_.isInside(Eigen::Vector2d(p.x, p.y), border);
         if (ok) {
           points[j] = p;
-        } else if (options_.anchor_reanchor_on_failure) {
-          reanchor[j] = 1;
-          ++stats.reanchored;
         } else {
-          pass[j] = 0;
-          ++stats.rejected_anchor;
+          refinementFailed(j);
         }
       }
     }

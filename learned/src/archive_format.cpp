@@ -2,12 +2,27 @@
 
 #include <sstream>
 
+#include "ssf/estimator/input_error.h"
+
 namespace ssf::learned {
 
 std::string archiveKey(const std::string& name) {
   std::string key = "p_";
   for (char c : name) key += c == '.' ? '-' : c;
   return key;
+}
+
+torch::Tensor readArchivedTensor(torch::serialize::InputArchive& archive, const std::string& name,
+                                 const std::string& file, const std::string& missing_reason) {
+  torch::Tensor stored;
+  bool found = false;
+  try {
+    found = archive.try_read(archiveKey(name), stored);
+  } catch (const c10::Error& e) {
+    throw InputError(file, 0, name, std::string("unreadable tensor: ") + e.what_without_backtrace());
+  }
+  if (!found) throw InputError(file, 0, name, missing_reason);
+  return stored;
 }
 
 std::int64_t archiveChecksum(std::initializer_list<const std::string*> texts,

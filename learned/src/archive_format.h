@@ -19,6 +19,11 @@ std::string archiveKey(const std::string& name);
 std::int64_t archiveChecksum(std::initializer_list<const std::string*> texts,
                              const std::vector<std::pair<std::string, torch::Tensor>>& tensors);
 
+/// The tensor stored as `name` (under archiveKey(name)). Throws InputError(file, 0, name)
+/// when it cannot be read, and with `missing_reason` when the archive lacks it.
+torch::Tensor readArchivedTensor(torch::serialize::InputArchive& archive, const std::string& name,
+                                 const std::string& file, const std::string& missing_reason);
+
 /// "[16, 2, 7, 7]"
 std::string shapeText(const torch::IntArrayRef& sizes);
 

@@ -91,14 +91,8 @@ LoadedModel loadModel(const std::filesystem::path& path, const ArchiveReader& ex
   {
     torch::NoGradGuard no_grad;
     for (const auto& [name, tensor] : tensors) {
-      torch::Tensor stored;
-      bool found = false;
-      try {
-        found = archive.try_read(archiveKey(name), stored);
-      } catch (const c10::Error& e) {
-        throw InputError(file, 0, name, std::string("unreadable tensor: ") + e.what_without_backtrace());
-      }
-      if (!found) throw InputError(file, 0, name, "tensor missing (file does not match its config)");
+      const torch::Tensor stored =
+          readArchivedTensor(archive, name, file, "tensor missing (file does not match its config)");
       if (stored.sizes() != tensor.sizes() || stored.scalar_type() != tensor.scalar_type()) {
         throw InputError(file, 0, name,
                          "tensor has shape " + shapeText(stored.sizes()) + " but the config implies " +

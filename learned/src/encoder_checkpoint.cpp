@@ -108,15 +108,7 @@ PretrainedEncoder loadEncoderFile(const std::filesystem::path& path) {
   std::string name;
   while (std::getline(names, name)) {
     if (name.empty()) continue;
-    torch::Tensor stored;
-    bool found = false;
-    try {
-      found = archive.try_read(archiveKey(name), stored);
-    } catch (const c10::Error& e) {
-      throw InputError(file, 0, name, std::string("unreadable tensor: ") + e.what_without_backtrace());
-    }
-    if (!found) throw InputError(file, 0, name, "tensor listed but missing");
-    encoder.tensors.emplace_back(name, stored);
+    encoder.tensors.emplace_back(name, readArchivedTensor(archive, name, file, "tensor listed but missing"));
   }
   const c10::IValue stored_checksum = readValue(archive, "checksum", file);
   if (!stored_checksum.isInt() || stored_checksum.toInt() != archiveChecksum({&yaml, &encoder.summary}, encoder.tensors)) {
