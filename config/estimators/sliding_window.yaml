@@ -13,6 +13,7 @@ sliding_window:
   imu_gap_information_scale: 1.0   # extra share of its information a bridged IMU factor keeps on top of imu_hole (1 = the model alone)
   imu_gated_information_scale: 1.0e-4  # share of its information an IMU factor failing the imu_gate_ratio test keeps
   imu_gate_ratio: 50.0             # an IMU factor whose chi-square after the first solve exceeds this x the window median is down-weighted like a hole (0 disables)
+  imu_gate_confidence: 0.9999      #   ... and exceeds the chi-square(15) quantile at this confidence (0 = the ratio alone)
   marginalization_eigenvalue_epsilon: 1.0e-8   # relative; smaller eigenvalues of the prior count as 0
   solver:
     linear_solver: dense_schur     # dense_schur | sparse_schur (SuiteSparse) | dense_qr | sparse_normal_cholesky
@@ -24,6 +25,7 @@ sliding_window:
     configured_translation_variance: 1.0e-4   # [m^2] per axis
     configured_rotation_variance: 3.0e-5      # [rad^2] per axis
     min_translation_variance: 1.0e-6          # [m^2] floor
+    translation_correlation_frames: 1.0       # translation variance x this: frames over which the network's errors stay correlated (>= 1)
     min_rotation_variance: 1.0e-8             # [rad^2] floor
     image_missing_variance_scale: 100.0       # the network saw a zero image
     imu_missing_variance_scale: 4.0           # the network saw a zero IMU window

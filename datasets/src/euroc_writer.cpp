@@ -134,6 +134,10 @@ std::string groundTruthCsv(const std::vector<GroundTruthState>& states) {
 
 }  // namespace
 
+void writeStateCsv(const std::vector<GroundTruthState>& states, const fs::path& path) {
+  writeFileAtomically(path, [&](std::ostream& out) { out << groundTruthCsv(states); });
+}
+
 void writeEurocAsl(const Sequence& sequence, const fs::path& out, const ImageSource& images,
                    const ProgressCallback& progress) {
   AtomicDirectory directory(out);

@@ -29,6 +29,7 @@ RunResult runEstimator(Estimator& estimator, const RunnerInput& input, const Run
     estimator.initializeFromState(*state);
   }
 
+  RunResult result;
   std::size_t next_imu = 0;
   for (std::size_t f = 0; f < input.frames.size(); ++f) {
     const FrameSlot& slot = input.frames[f];
@@ -41,11 +42,11 @@ RunResult runEstimator(Estimator& estimator, const RunnerInput& input, const Run
     frame.index = slot.index;
     if (slot.present && input.load_image) frame.image = input.load_image(slot);
     estimator.feedFrame(frame);
+    if (std::optional<ImuState> state = estimator.currentState()) result.states.push_back(*state);
     if (options.progress) options.progress(f + 1, input.frames.size());
   }
   // The tail of the IMU stream after the last frame changes no recorded pose.
 
-  RunResult result;
   result.trajectory = estimator.trajectory();
   result.diagnostics = estimator.diagnostics();
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,6 +1,7 @@
 // writeEurocAsl: what is written reads back as the same Sequence (exact numbers,
 // identical pixels), written atomically.
 #include <filesystem>
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -157,6 +158,22 @@ TEST(EurocWriter, WritesPoseOnlyGroundTruthWhenAStateLacksVelocity) {
     EXPECT_FALSE(state.gyro_bias.has_value());
   }
   EXPECT_EQ(back.ground_truth[5].T_W_B.translation(), original.ground_truth[5].T_W_B.translation());
+}
+
+// An estimator's states (ssf run --states) in the ground-truth layout read back exactly
+// as ground truth, velocity and biases included.
+TEST(EurocWriter, StateCsvReadsBackAsGroundTruth) {
+  Sequence sequence = makeSequence(true);
+  const fs::path out = test::makeTempDir("euroc_write_states") / "out";
+  writeEurocAsl(sequence, out, testImage);
+  for (GroundTruthState& state : sequence.ground_truth) {   // different from what writeEurocAsl wrote
+    *state.v_W *= 2.0;
+    *state.accel_bias += Eigen::Vector3d(0.5, 0.0, -0.25);
+  }
+  writeStateCsv(sequence.ground_truth, out / "mav0" / "state_groundtruth_estimate0" / "data.csv");
+  expectSameSignals(sequence, readEurocAsl(out));
+  const auto entries = fs::directory_iterator(out / "mav0" / "state_groundtruth_estimate0");
+  EXPECT_EQ(std::distance(fs::begin(entries), fs::end(entries)), 1);   // no temporary left beside it
 }
 
 TEST(EurocWriter, RefusesAnExistingOutput) {

@@ -55,7 +55,8 @@ TEST(Runner, FeedsImuUpToAndJustPastEachFrame) {
   input.frames = {{12'000'000, 0, true}, {15'000'000, 1, false}, {50'000'000, 2, true}};
   input.load_image = [](const FrameSlot&) { return dummyImage(); };
   RecordingEstimator estimator;
-  runEstimator(estimator, input);
+  const RunResult result = runEstimator(estimator, input);
+  EXPECT_TRUE(result.states.empty());   // never initialized: no state to record
   // Frame at 12 ms: samples 0, 5, 10 and the first after it, 15 ms.
   ASSERT_EQ(estimator.imu_at_frame.size(), 3u);
   EXPECT_EQ(estimator.imu_at_frame[0], 15'000'000);
@@ -125,6 +126,13 @@ TEST(DeadReckoning, FollowsNoiseFreeMotionFromGroundTruthThroughMissingFrames) {
     const ImuState truth = circle.at(pose.t_ns);
     ASSERT_LT((pose.T_W_B.translation() - truth.p_W_B).norm(), 1e-3) << "at " << pose.t_ns;
     ASSERT_LT(so3::angle(truth.q_W_B.conjugate() * pose.T_W_B.rotation()), 1e-8);
+  }
+  // One state per frame (the estimate after that frame), velocity included.
+  ASSERT_EQ(result.states.size(), input.frames.size());
+  for (std::size_t i = 0; i < result.states.size(); ++i) {
+    const ImuState& state = result.states[i];
+    EXPECT_GE(state.t_ns, input.frames[i].t_ns);
+    ASSERT_LT((state.v_W - circle.at(state.t_ns).v_W).norm(), 1e-3) << "at " << state.t_ns;
   }
 }
 

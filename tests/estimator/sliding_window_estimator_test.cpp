@@ -118,26 +118,50 @@ TEST(LearnedResidualWeighting, VarianceScalesAndFusionGate) {
   RelativePoseMeasurement m;
   m.variance << 4e-4, 4e-4, 4e-4, 1e-6, 1e-6, 1e-6;
   m.has_predicted_variance = true;
-  EXPECT_TRUE(effectiveLearnedVariance(m, options).isApprox(m.variance));
+  EXPECT_TRUE(effectiveLearnedVariance(m, options, PairImu::kMeasured).isApprox(m.variance));
   m.imu_missing = true;
-  EXPECT_TRUE(effectiveLearnedVariance(m, options).isApprox(4.0 * m.variance));
+  EXPECT_TRUE(effectiveLearnedVariance(m, options, PairImu::kMeasured).isApprox(4.0 * m.variance));
   m.image_missing = true;
-  EXPECT_TRUE(effectiveLearnedVariance(m, options).isApprox(400.0 * m.variance));
+  EXPECT_TRUE(effectiveLearnedVariance(m, options, PairImu::kMeasured).isApprox(400.0 * m.variance));
   m.imu_missing = m.image_missing = false;
   options.gate = LearnedResidualOptions::Gate::kVisual;
   options.gate_min_weight = 0.2;
   options.gate_exponent = 2.0;
   m.visual_selection = 0.5;   // w = 0.2 + 0.8 * 0.25 = 0.4
   EXPECT_NEAR(learnedFusionWeight(m, options), 0.4, 1e-12);
-  EXPECT_TRUE(effectiveLearnedVariance(m, options).isApprox(m.variance / 0.4));
+  EXPECT_TRUE(effectiveLearnedVariance(m, options, PairImu::kMeasured).isApprox(m.variance / 0.4));
   m.visual_selection = 0.0;
   EXPECT_NEAR(learnedFusionWeight(m, options), 0.2, 1e-12);
   m.has_predicted_variance = false;   // the configured variance, floored
   options.gate = LearnedResidualOptions::Gate::kNone;
   options.configured_rotation_variance = 1e-12;
-  const Vector6d v = effectiveLearnedVariance(m, options);
+  const Vector6d v = effectiveLearnedVariance(m, options, PairImu::kMeasured);
   EXPECT_DOUBLE_EQ(v(0), options.configured_translation_variance);
   EXPECT_DOUBLE_EQ(v(5), options.min_rotation_variance);
+}
+
+// translation_correlation_frames scales the translation entries only, before the floor and
+// the missing-input scales, and only where the IMU measured the pair.
+TEST(LearnedResidualWeighting, CorrelationFramesInflateTranslationOnly) {
+  LearnedResidualOptions options;
+  options.translation_correlation_frames = 25.0;
+  RelativePoseMeasurement m;
+  m.variance << 4e-4, 1e-4, 2e-7, 1e-6, 2e-6, 3e-6;
+  m.has_predicted_variance = true;
+  Vector6d expected;
+  expected << 1e-2, 2.5e-3, 5e-6, 1e-6, 2e-6, 3e-6;
+  EXPECT_TRUE(effectiveLearnedVariance(m, options, PairImu::kMeasured).isApprox(expected, 1e-12));
+  options.min_translation_variance = 1e-3;   // the floor applies to the inflated variance
+  expected << 1e-2, 2.5e-3, 1e-3, 1e-6, 2e-6, 3e-6;
+  EXPECT_TRUE(effectiveLearnedVariance(m, options, PairImu::kMeasured).isApprox(expected, 1e-12));
+  m.imu_missing = true;
+  EXPECT_TRUE(effectiveLearnedVariance(m, options, PairImu::kMeasured).isApprox(options.imu_missing_variance_scale * expected, 1e-12));
+  m.imu_missing = false;
+  expected << 1e-3, 1e-3, 1e-3, 1e-6, 2e-6, 3e-6;   // a bridged or gated pair: the network's own variance, floored
+  EXPECT_TRUE(effectiveLearnedVariance(m, options, PairImu::kNotMeasured).isApprox(expected, 1e-12));
+  EXPECT_THROW(parseSlidingWindowOptions("sliding_window:\n  learned:\n    translation_correlation_frames: 0.5\n",
+                                         "bad.yaml"),
+               InputError);
 }
 
 }  // namespace

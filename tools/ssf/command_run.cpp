@@ -1,11 +1,12 @@
 // `ssf run --estimator NAME DATASET --out traj.txt
 //   [--degrade PRESET | --degrade-config FILE] [--seed N] [--init static|ground-truth]
-//   [--frontend-config FILE] [--diagnostics diag.json]`
+//   [--frontend-config FILE] [--diagnostics diag.json] [--states states.csv]`
 // Runs one estimator over a dataset (optionally degraded on the fly, without copying
 // images) and writes the body trajectory at every frame after initialization as TUM,
 // plus a diagnostics JSON: timings, feature counts, failures with time and reason,
 // and whether the run started from ground truth (a benchmarking shortcut, flagged in
-// the JSON and on stdout). Both files are written atomically.
+// the JSON and on stdout). `--states` adds the state after each frame (velocity and
+// biases too) in the ground-truth CSV layout. Every file is written atomically.
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
@@ -21,6 +22,7 @@
 #include "progress.h"
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/datasets/dataset.h"
+#include "ssf/datasets/euroc.h"
 #include "ssf/datasets/trajectory.h"
 #include "ssf/degradations/degradation_config.h"
 #include "ssf/estimator/input_error.h"
@@ -42,7 +44,21 @@ struct RunOptions {
   std::string estimator_config;         ///< estimator YAML; empty = defaults
   std::string measurements;             ///< per-frame learned measurements CSV; empty = not written
   std::string replay_measurements;      ///< hybrid-replay: recorded measurements CSV to feed
+  std::string states;                   ///< per-frame state CSV (velocity, biases); empty = not written
 };
+
+/// The estimator's state after each frame, in the ground-truth CSV layout.
+std::vector<GroundTruthState> statesAsGroundTruthRows(const std::vector<ImuState>& states) {
+  std::vector<GroundTruthState> rows;
+  rows.reserve(states.size());
+  for (const ImuState& s : states) {
+    // An estimator may answer the same state twice (a frame that changed nothing); the
+    // CSV keeps strictly increasing times, as the ground truth it mirrors.
+    if (!rows.empty() && s.t_ns <= rows.back().t_ns) continue;
+    rows.push_back({s.t_ns, s.pose(), s.v_W, s.gyro_bias, s.accel_bias});
+  }
+  return rows;
+}
 
 std::optional<DegradationConfig> degradationConfig(const RunOptions& options) {
   std::optional<DegradationConfig> config;
@@ -87,6 +103,7 @@ int runRun(const RunOptions& options) {
   if (!options.diagnostics.empty()) {
     writeFileAtomically(options.diagnostics, [&](std::ostream& out) { out << diagnostics.dump(2) << "\n"; });
   }
+  if (!options.states.empty()) writeStateCsv(statesAsGroundTruthRows(result.states), options.states);
   if (!options.measurements.empty()) {
     if (!bundle.measurement_rows) {
       throw InputError(options.measurements, 0, "--measurements", options.estimator + " has no learned front end");
@@ -135,6 +152,8 @@ Command registerRun(CLI::App& app) {
   sub->add_option("--frontend-config", options->frontend_config, "Feature tracker YAML (config/frontends/klt.yaml)")
       ->check(CLI::ExistingFile);
   sub->add_option("--diagnostics", options->diagnostics, "Write diagnostics JSON here");
+  sub->add_option("--states", options->states,
+                  "Write the state after each frame (position, attitude, velocity, biases) as an EuRoC ground-truth CSV");
   sub->add_option("--model", options->model, "Learned model file (default: the shipped weights for the estimator)")
       ->check(CLI::ExistingFile);
   sub->add_option("--estimator-config", options->estimator_config, "Estimator YAML (config/estimators/)")

@@ -11,7 +11,8 @@ double learnedFusionWeight(const RelativePoseMeasurement& measurement, const Lea
   return options.gate_min_weight + (1.0 - options.gate_min_weight) * std::pow(v, options.gate_exponent);
 }
 
-Vector6d effectiveLearnedVariance(const RelativePoseMeasurement& measurement, const LearnedResidualOptions& options) {
+Vector6d effectiveLearnedVariance(const RelativePoseMeasurement& measurement, const LearnedResidualOptions& options,
+                                  PairImu imu) {
   Vector6d base;
   const bool predicted = options.use_predicted_variance && measurement.has_predicted_variance &&
                          measurement.variance.allFinite() && (measurement.variance.array() > 0.0).all();
@@ -21,6 +22,7 @@ Vector6d effectiveLearnedVariance(const RelativePoseMeasurement& measurement, co
     base << Eigen::Vector3d::Constant(options.configured_translation_variance),
         Eigen::Vector3d::Constant(options.configured_rotation_variance);
   }
+  if (imu == PairImu::kMeasured) base.head<3>() *= options.translation_correlation_frames;
   base.head<3>() = base.head<3>().cwiseMax(options.min_translation_variance);
   base.tail<3>() = base.tail<3>().cwiseMax(options.min_rotation_variance);
   double scale = 1.0 / learnedFusionWeight(measurement, options);

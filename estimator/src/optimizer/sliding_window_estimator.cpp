@@ -102,6 +102,7 @@ SlidingWindowEstimator::SlidingWindowEstimator(SlidingWindowOptions options, std
       frontend_(std::move(frontend)),
       pose_manifold_(std::make_unique<PoseManifold>()) {
   validate(options_);
+  imu_gate_chi2_ = options_.imu_gate_confidence > 0.0 ? chiSquareQuantile(options_.imu_gate_confidence, kImuErrorDim) : 0.0;
   learned_loss_ = makeLossFunction(options_.learned.loss);
   if (options_.learned.rotation_consistency_frames > 0) {
     rotation_consistency_ = std::make_unique<LearnedRotationConsistency>(options_.learned.rotation_consistency_frames,
@@ -437,7 +438,8 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
 }
 
 Vector6d SlidingWindowEstimator::learnedVariance(const WindowFrame& frame) const {
-  Vector6d variance = effectiveLearnedVariance(*frame.learned, options_.learned);
+  const PairImu imu = frame.imu_gap || frame.imu_gated ? PairImu::kNotMeasured : PairImu::kMeasured;
+  Vector6d variance = effectiveLearnedVariance(*frame.learned, options_.learned, imu);
   if (frame.learned_rotation_floor) variance.tail<3>() = variance.tail<3>().cwiseMax(*frame.learned_rotation_floor);
   if (gyroMeasured(frame)) {
     variance.tail<3>() = variance.tail<3>().cwiseMax(
@@ -517,7 +519,8 @@ SlidingWindowEstimator::SolveResult SlidingWindowEstimator::solve(
     if (frame.learned) {
       const Vector6d variance = learnedVariance(frame);
       {
-        const Eigen::Vector3d predicted = effectiveLearnedVariance(*frame.learned, options_.learned).tail<3>();
+        const Eigen::Vector3d predicted =
+            effectiveLearnedVariance(*frame.learned, options_.learned, PairImu::kNotMeasured).tail<3>();
         if ((variance.tail<3>().array() > predicted.array()).any()) ++stats_.rotation_floored;
         if (gyroMeasured(frame)) ++stats_.gyro_measured_rotations;
         stats_.rotation_inflation_log += (variance.tail<3>().array() / predicted.array()).log().mean();
@@ -619,8 +622,11 @@ bool SlidingWindowEstimator::gateImu() {
       for (const auto& entry : chi2) values.push_back(entry.second);
       std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
       const double median = values[values.size() / 2];
+      // Both tests: far above the window's typical factor, and inconsistent with its own
+      // covariance (the median alone is ~1e-3 when the IMU determines the new state).
+      const double threshold = std::max(options_.imu_gate_ratio * median, imu_gate_chi2_);
       for (const auto& [k, value] : chi2) {
-        if (!(value <= options_.imu_gate_ratio * median)) {
+        if (!(value <= threshold)) {
           WindowFrame& frame = *window_[k];
           frame.imu_gated = true;
           frame.imu_loss = std::make_unique<ceres::ScaledLoss>(nullptr, options_.imu_gated_information_scale, ceres::TAKE_OWNERSHIP);

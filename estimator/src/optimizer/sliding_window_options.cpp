@@ -20,6 +20,7 @@ std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
   if (!(o.imu_hole.angular_acceleration_density >= 0.0)) return fail("imu_hole.angular_acceleration_density", "must be >= 0");
   if (!(o.imu_hole.jerk_density >= 0.0)) return fail("imu_hole.jerk_density", "must be >= 0");
   if (!(o.imu_gate_ratio >= 0.0)) return fail("imu_gate_ratio", "must be >= 0");
+  if (!(o.imu_gate_confidence >= 0.0 && o.imu_gate_confidence < 1.0)) return fail("imu_gate_confidence", "must be in [0, 1)");
   if (o.solver.max_iterations < 1) return fail("solver.max_iterations", "must be >= 1");
   if (!(o.solver.max_solver_time_s > 0.0)) return fail("solver.max_solver_time_s", "must be > 0");
   if (o.solver.num_threads < 1) return fail("solver.num_threads", "must be >= 1");
@@ -28,6 +29,7 @@ std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
   if (!(l.configured_rotation_variance > 0.0)) return fail("learned.configured_rotation_variance", "must be > 0");
   if (!(l.min_translation_variance > 0.0)) return fail("learned.min_translation_variance", "must be > 0");
   if (!(l.min_rotation_variance > 0.0)) return fail("learned.min_rotation_variance", "must be > 0");
+  if (!(l.translation_correlation_frames >= 1.0)) return fail("learned.translation_correlation_frames", "must be >= 1");
   if (!(l.image_missing_variance_scale >= 1.0)) return fail("learned.image_missing_variance_scale", "must be >= 1");
   if (!(l.imu_missing_variance_scale >= 1.0)) return fail("learned.imu_missing_variance_scale", "must be >= 1");
   if (!(l.gate_min_weight > 0.0 && l.gate_min_weight <= 1.0)) return fail("learned.gate_min_weight", "must be in (0, 1]");

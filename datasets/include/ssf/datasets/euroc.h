@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <vector>
 
 #include <opencv2/core/mat.hpp>
 
@@ -27,5 +28,11 @@ using ProgressCallback = std::function<void(std::size_t done, std::size_t total)
 /// so a failure leaves nothing half-written. `out` must not exist.
 void writeEurocAsl(const Sequence& sequence, const std::filesystem::path& out, const ImageSource& images,
                    const ProgressCallback& progress = {});
+
+/// Writes `states` in the layout of mav0/state_groundtruth_estimate0/data.csv (17
+/// columns when every state has velocity and both biases, else the 8 pose columns),
+/// atomically. An estimator's states written this way read back as ground truth or,
+/// pose columns only, as an EuRoC CSV trajectory.
+void writeStateCsv(const std::vector<GroundTruthState>& states, const std::filesystem::path& path);
 
 }  // namespace ssf

@@ -33,6 +33,9 @@ struct RunnerOptions {
 
 struct RunResult {
   Trajectory trajectory;
+  /// currentState() after each frame once initialized: the estimate at that moment
+  /// (filtered, not smoothed by later frames), with velocity and biases.
+  std::vector<ImuState> states;
   EstimatorDiagnostics diagnostics;
   double wall_time_s = 0.0;      ///< [s] the whole run
 };

@@ -9,7 +9,13 @@ namespace ssf::optimizer {
 /// Fusion gate w in [gate_min_weight, 1] from the mask selection rates.
 double learnedFusionWeight(const RelativePoseMeasurement& measurement, const LearnedResidualOptions& options);
 
+/// Whether the IMU measured the frame pair: a complete window, neither bridged nor gated.
+/// Only such pairs get translation_correlation_frames: elsewhere the network is the
+/// measurement of the pair's motion.
+enum class PairImu { kMeasured, kNotMeasured };
+
 /// Effective tangent variance σ² ([rho; phi] order) the residual is whitened with.
-Vector6d effectiveLearnedVariance(const RelativePoseMeasurement& measurement, const LearnedResidualOptions& options);
+Vector6d effectiveLearnedVariance(const RelativePoseMeasurement& measurement, const LearnedResidualOptions& options,
+                                  PairImu imu);
 
 }  // namespace ssf::optimizer

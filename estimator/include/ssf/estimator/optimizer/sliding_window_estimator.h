@@ -150,6 +150,7 @@ class SlidingWindowEstimator final : public Estimator {
   void recordPose(const PendingFrame& frame);
 
   SlidingWindowOptions options_;
+  double imu_gate_chi2_ = 0.0;   ///< χ²(15) quantile at options_.imu_gate_confidence (0: none)
   std::shared_ptr<RelativePoseSource> learned_;
   FeatureFrontend frontend_;
   std::unique_ptr<PoseManifold> pose_manifold_;

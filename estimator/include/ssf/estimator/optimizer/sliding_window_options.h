@@ -41,9 +41,11 @@ struct SolverOptions {
 
 /// How a learned RelativePoseMeasurement becomes a weighted residual.
 /// Effective variance (per tangent entry, [rho; phi] order):
-///   σ² = max(base, min_variance) · s_image · s_imu / w
+///   σ² = max(base · c, min_variance) · s_image · s_imu / w
 ///   base    = the measurement's predicted variance when `use_predicted_variance` and the
 ///             source predicts one, else `configured_variance_*`
+///   c       = translation_correlation_frames for the translation entries of a pair the IMU
+///             measured (complete window, not bridged or gated), else 1
 ///   s_image = image_missing_variance_scale when the network saw a missing image, else 1
 ///   s_imu   = imu_missing_variance_scale when it saw a missing IMU window, else 1
 ///   w       = fusion gate (below), in [gate_min_weight, 1]
@@ -59,6 +61,20 @@ struct LearnedResidualOptions {
   double configured_translation_variance = 1e-4;  ///< [m^2] per axis, when no variance is predicted
   double configured_rotation_variance = 3e-5;     ///< [rad^2] per axis
   double min_translation_variance = 1e-6;         ///< floor on any translation variance [m^2]
+  /// c [-] >= 1: a network's translation errors are correlated in time. Its regressor
+  /// carries a state over overlapping inputs, so consecutive errors are nearly equal
+  /// (measured on replays of the shipped soft / hard networks, simulator worlds 9001-9003
+  /// and 9011-9014: lag-1 correlation 0.94-1.00 on the car and MAV, 0.4-0.9 hand-held;
+  /// the sum of 40 consecutive errors has 8-37x the variance 40 independent ones would).
+  /// Weighted as white noise, a run of such measurements out-votes the IMU on velocity
+  /// and accelerometer bias: the velocity follows the network's slowly varying error and
+  /// the position with it (MAV: velocity error 5 m/s after 20 s at 1 m/s flight, per-frame
+  /// translation error 0.136 m against the network's own 0.069 m). Multiplying the
+  /// translation variance by the number of frames over which the errors stay correlated
+  /// gives the white variance that carries about the information the correlated run does.
+  /// Pairs the IMU did not measure (bridged holes, gated windows) keep c = 1: there the
+  /// network is the measurement (with c everywhere the hand-held under `all` lost 3x).
+  double translation_correlation_frames = 1.0;
   double min_rotation_variance = 1e-8;            ///< floor on any rotation variance [rad^2]
   double image_missing_variance_scale = 100.0;    ///< s_image [-] (>= 1)
   double imu_missing_variance_scale = 4.0;        ///< s_imu [-] (>= 1)
@@ -192,10 +208,17 @@ struct SlidingWindowOptions {
   double imu_gated_information_scale = 1e-4;
   /// An IMU factor whose whitened χ² after the first solve exceeds this many times the median
   /// of the window's IMU factors is down-weighted (imu_gated_information_scale) from then
-  /// on: a misaligned or shifted IMU window the other factors contradict (issue 9, --degrade all). 0 disables [-]. Relative, not a χ²(15) quantile: on `ssf simulate`
-  /// datasets the factors' χ² is ~1e-3 (median), far below 15 (the calibration's IMU noise
-  /// overstates the real one), while on a consistent noise model it is ~15.
+  /// on: a misaligned or shifted IMU window the other factors contradict (issue 9, --degrade
+  /// all). 0 disables [-]. Relative, because the factors' χ² after the solve is structurally
+  /// small: each new frame's 15-dim state is mostly determined by its own IMU factor, so the
+  /// factor keeps only what the other factors contradict (median ~1e-3 on `ssf simulate` data).
   double imu_gate_ratio = 50.0;
+  /// ... and only when that χ² also exceeds the χ²(15) quantile at this confidence [-] in
+  /// [0, 1); 0 = the ratio alone. Why: relative to a median of ~1e-3 the ratio alone gates
+  /// ordinary factors; with the learned factor weighted for its correlated errors
+  /// (translation_correlation_frames) it gated 37 consistent IMU windows in a clean 20-s MAV
+  /// run, each a hole in the velocity information (velocity error 2.6 m/s at the end).
+  double imu_gate_confidence = 0.9999;
 
   SolverOptions solver;
   LearnedResidualOptions learned;

@@ -1,0 +1,88 @@
+# sliding_window.yaml with the learned translation weighted for its time-correlated errors
+# (learned.translation_correlation_frames 100; the meaning of every field is in
+# estimator/include/ssf/estimator/optimizer/sliding_window_options.h). Not the default: on the
+# tuning worlds (simulator seeds 9001-9003, 9011-9014) it cuts hybrid-soft / hybrid-hard's
+# per-frame errors 2-9x wherever the IMU stays intact (normal, vision) but makes the hand-held
+# under `all` 3x worse than the default (the network's translation is what re-anchors the
+# velocity after corrupted IMU windows). config/experiments/hybrid_heldout.yaml runs both.
+# `ssf run -e hybrid-soft --estimator-config config/estimators/sliding_window_correlated.yaml ...`;
+# `mode` comes from the estimator name; sensor calibration comes from the dataset.
+# Other top-level sections (other estimators' settings, e.g. `msckf:`) are ignored.
+sliding_window:
+  mode: classical                  # hybrid | classical | full
+  window_size: 10                  # [frames] in the window, each a pose + speed-bias block
+  max_imu_gap_s: 0.03              # [s] a larger hole between IMU samples is a missing IMU window
+  imu_hole:                        # the unknown motion in a bridged IMU hole: random walks of angular rate / specific force; covariance grows with the hole length, biases keep their information
+    angular_acceleration_density: 0.7  # [rad/s^2/sqrt(Hz)] (measured on real EuRoC V1_03 / V2_02)
+    jerk_density: 6.0                  # [m/s^3/sqrt(Hz)]
+  imu_gap_information_scale: 1.0   # extra share of its information a bridged IMU factor keeps on top of imu_hole (1 = the model alone)
+  imu_gated_information_scale: 1.0e-4  # share of its information an IMU factor failing the imu_gate_ratio test keeps
+  imu_gate_ratio: 50.0             # an IMU factor whose chi-square after the first solve exceeds this x the window median is down-weighted like a hole (0 disables)
+  imu_gate_confidence: 0.9999      #   ... and exceeds the chi-square(15) quantile at this confidence (0 = the ratio alone)
+  marginalization_eigenvalue_epsilon: 1.0e-8   # relative; smaller eigenvalues of the prior count as 0
+  solver:
+    linear_solver: dense_schur     # dense_schur | sparse_schur (SuiteSparse) | dense_qr | sparse_normal_cholesky
+    max_iterations: 8              # Levenberg-Marquardt iterations per frame
+    max_solver_time_s: 1.0         # [s] wall-time cap per frame (safety only: a binding budget makes results load-dependent)
+    num_threads: 1
+  learned:                         # the learned relative-pose residual (hybrid, full)
+    use_predicted_variance: true   # the network's variance head; else the configured ones
+    configured_translation_variance: 1.0e-4   # [m^2] per axis
+    configured_rotation_variance: 3.0e-5      # [rad^2] per axis
+    min_translation_variance: 1.0e-6          # [m^2] floor
+    translation_correlation_frames: 100.0       # translation variance x this: frames over which the network's errors stay correlated (>= 1)
+    min_rotation_variance: 1.0e-8             # [rad^2] floor
+    image_missing_variance_scale: 100.0       # the network saw a zero image
+    imu_missing_variance_scale: 4.0           # the network saw a zero IMU window
+    gate: none                     # none | visual: weight w = w_min + (1 - w_min) * visual_selection^gamma
+    gate_min_weight: 0.1           # w_min
+    gate_exponent: 1.0             # gamma
+    loss: huber                    # none | huber | cauchy
+    loss_scale: 3.0                # in whitened units
+    rotation_consistency_frames: 40      # learned rotation variance >= its measured disagreement with the gyro, drift counted over this many pairs (0 disables)
+    rotation_consistency_min_samples: 5  # pairs before that floor applies
+    gyro_measured_rotation_variance: 1.0e-2  # [rad^2] floor on learned rotations of pairs the gyro measured (complete, ungated IMU window); 0 disables
+    outlier_confidence: 0.9999           # chi-square(6) test at the IMU prediction; a failing measurement is left out (0 disables)
+    outlier_velocity_std_mps: 0.5        # [m/s] velocity uncertainty of that prediction
+    outlier_max_consecutive: 3           # after this many rejections in a row the next measurement is taken
+  visual:                          # inverse-depth reprojection of KLT tracks (classical, full)
+    pixel_noise_px: 1.0            # [px] std
+    min_track_length: 3            # observations before a track is triangulated
+    max_features: 120              # tracks per solve, longest first
+    outlier_threshold_px: 3.0      # [px] reprojection error that drops a track after a solve
+    marginalize_features: true     # tracks anchored in the marginalized frame go into the prior
+    chi2_gating: true              # after a first solve: drop tracks / frames failing the chi-square test, re-solve
+    chi2_confidence: 0.999         # gate quantile (tracks are re-tested at every solve)
+    frame_outlier_fraction: 0.5    # a frame with more failing observations loses all its visual factors
+    frame_min_tracks: 6            # frames with fewer gated observations are never dropped whole
+    min_depth_m: 0.2               # [m]
+    max_depth_m: 60.0              # [m]
+    loss: huber
+    loss_scale: 2.0
+  initial_std:                     # prior on the first frame (and, inflated, after a re-initialization)
+    attitude_rad: 0.01
+    position_m: 0.01
+    velocity_mps: 0.05
+    gyro_bias_radps: 0.005
+    accel_bias_mps2: 0.05
+    static_velocity_mps: 0.02
+  failure:                         # a solution past these is a failure: reported, then re-initialized
+    max_speed_mps: 50.0            # [m/s] plausible bound of the platform (lower it per profile: MAV/handheld ~10)
+    max_gyro_bias_radps: 0.5
+    max_accel_bias_mps2: 2.0
+    max_acceleration_mps2: 100.0   # largest |v_k - v_k-1| / dt between window frames
+    max_imu_accel_mps2: 200.0      # larger IMU readings are dropped as implausible
+    max_imu_gyro_radps: 40.0
+    reinit_std_inflation: 10.0
+    max_position_jump_m: 1.0       # [m] newest solved position vs its IMU prediction
+    max_mean_chi2: 100.0           # 2 * final cost / residual dimensions (about 1 when consistent)
+    max_starved_frames: 20         # consecutive frames that saw >= starvation_min_observed features
+    starvation_min_observed: 20    #   but kept < starvation_min_tracks in the solve: visual-inertial divergence
+    starvation_min_tracks: 5
+    learned_divergence_frames: 20        # hybrid: this many recent frames ...
+    learned_divergence_rejections: 10    #   with at least this many learned measurements failing the outlier test: divergence, re-initialize (0 frames disables)
+  static_init:                     # used unless --init ground-truth
+    window_s: 1.0
+    max_accel_std: 1.5
+    max_gyro_std: 0.1
+    gravity_tolerance: 0.5
