@@ -1,10 +1,11 @@
 # sliding_window.yaml with the learned translation weighted for its time-correlated errors
 # (learned.translation_correlation_frames 100; the meaning of every field is in
 # estimator/include/ssf/estimator/optimizer/sliding_window_options.h). Not the default: on the
-# tuning worlds (simulator seeds 9001-9003, 9011-9014) it cuts hybrid-soft / hybrid-hard's
-# per-frame errors 2-9x wherever the IMU stays intact (normal, vision) but makes the hand-held
-# under `all` 3x worse than the default (the network's translation is what re-anchors the
-# velocity after corrupted IMU windows). config/experiments/hybrid_heldout.yaml runs both.
+# tuning worlds (simulator seeds 9001-9003, 9011-9014) and the held-out ones (71-74,
+# config/experiments/hybrid_heldout.yaml runs both) it cuts hybrid-soft / hybrid-hard's
+# per-frame errors 2-15x wherever the IMU stays intact (normal, vision) and removes the MAV's
+# Fail entries, but makes the hand-held under `all` 3-4x worse than the default: after a
+# shifted or missing IMU window the network's translation is what re-anchors the velocity.
 # `ssf run -e hybrid-soft --estimator-config config/estimators/sliding_window_correlated.yaml ...`;
 # `mode` comes from the estimator name; sensor calibration comes from the dataset.
 # Other top-level sections (other estimators' settings, e.g. `msckf:`) are ignored.

@@ -31,8 +31,8 @@
 //    (LearnedResidualOptions::outlier_confidence) is left out;
 //  - visual gating after a first solve (VisualResidualOptions::chi2_gating): tracks failing
 //    the chi-square test are removed, frames most of whose observations fail lose their
-//    visual factors, IMU factors far above the window median (imu_gate_ratio) are down-weighted like a
-//    bridged hole, and the window is solved again; in hybrid mode the IMU gating alone (the
+//    visual factors, IMU factors far above the window median (imu_gate_ratio) and above the
+//    χ²(15) quantile (imu_gate_confidence) are down-weighted like a bridged hole, and the window is solved again; in hybrid mode the IMU gating alone (the
 //    learned poses expose a misaligned, shifted or biased IMU window);
 //  - a health check after each solve (FailureDetectionOptions): solver failure, non-finite
 //    state, implausible speed / bias / acceleration, the newest position jumping away from

@@ -74,6 +74,13 @@ struct LearnedResidualOptions {
   /// gives the white variance that carries about the information the correlated run does.
   /// Pairs the IMU did not measure (bridged holes, gated windows) keep c = 1: there the
   /// network is the measurement (with c everywhere the hand-held under `all` lost 3x).
+  /// Default 1 (white), not yet the measured correlation: c = 100
+  /// (config/estimators/sliding_window_correlated.yaml) wins 46 of 48 held-out cells with no
+  /// Fail where c = 1 wins 40 with 6 Fail (config/experiments/hybrid_heldout.yaml), but it
+  /// loses the hand-held under `all` 3x and breaks the unit tests whose simulated network
+  /// is white (SlidingWindowLearnedRobustness: 13 m RMSE instead of < 0.6 m): after shifted
+  /// or missing IMU windows the network's translation is what re-anchors the velocity. The
+  /// model that serves both is a network-error state in the window (issue 9's note).
   double translation_correlation_frames = 1.0;
   double min_rotation_variance = 1e-8;            ///< floor on any rotation variance [rad^2]
   double image_missing_variance_scale = 100.0;    ///< s_image [-] (>= 1)
