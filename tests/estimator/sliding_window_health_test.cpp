@@ -8,7 +8,8 @@
 //    factors by the per-frame chi-square test, and the trajectory error stays below the one
 //    without gating;
 //  - sliding (outlier) tracks are removed by the per-track chi-square test;
-//  - the IMU-window gate does not fire on consistent (clean) data.
+//  - the IMU-window gate does not fire on consistent (clean) data, also in hybrid mode where
+//    the window median of the IMU factors' chi-square is tiny.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -131,6 +132,28 @@ TEST(SlidingWindowHealth, ImuGateLeavesConsistentWindowsAlone) {
   EXPECT_EQ(gated_result.diagnostics.counters.at("gated_imu_windows"), 0.0);
   EXPECT_NEAR(test::trajectoryErrors(sim, gated_result.trajectory).position_rmse_m,
               test::trajectoryErrors(sim, ungated_result.trajectory).position_rmse_m, 1e-9);
+}
+
+// Hybrid mode with a weakly weighted learned factor: each frame's state is then set almost
+// entirely by its own IMU factor, so the IMU factors' chi-square after the solve is ~0 and
+// 50x their median is no test of consistency. The chi-square(15) quantile keeps the gate shut;
+// the ratio alone gates clean windows.
+TEST(SlidingWindowHealth, ImuGateNeedsTheChiSquareQuantileInHybridMode) {
+  const FeatureSimulation sim(simOptions(35, 8.0));
+  auto gated_windows = [&](double confidence) {
+    SlidingWindowOptions options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kHybrid);
+    options.learned.translation_correlation_frames = 100.0;
+    options.imu_gate_confidence = confidence;
+    auto source = std::make_shared<test::GroundTruthReplaySource>(sim, test::replayVariance(), 7);
+    SlidingWindowEstimator estimator(options, source);
+    return run(sim, estimator).diagnostics.counters.at("gated_imu_windows");
+  };
+  const double ratio_only = gated_windows(0.0);
+  const double with_quantile = gated_windows(0.9999);
+  std::cout << "clean hybrid run: gated IMU windows " << ratio_only << " (ratio alone), " << with_quantile
+            << " (ratio and chi-square quantile)\n";
+  EXPECT_GT(ratio_only, 0.0);
+  EXPECT_EQ(with_quantile, 0.0);
 }
 
 }  // namespace

@@ -153,7 +153,8 @@ Command registerRun(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--diagnostics", options->diagnostics, "Write diagnostics JSON here");
   sub->add_option("--states", options->states,
-                  "Write the state after each frame (position, attitude, velocity, biases) as an EuRoC ground-truth CSV");
+                  "Write the state after each frame (position, attitude, velocity, biases) as an EuRoC ground-truth CSV "
+                  "(neural-* and imu-dead-reckoning do not estimate biases: theirs stay at the start values)");
   sub->add_option("--model", options->model, "Learned model file (default: the shipped weights for the estimator)")
       ->check(CLI::ExistingFile);
   sub->add_option("--estimator-config", options->estimator_config, "Estimator YAML (config/estimators/)")
