@@ -438,7 +438,7 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
 }
 
 Vector6d SlidingWindowEstimator::learnedVariance(const WindowFrame& frame) const {
-  const PairImu imu = frame.imu_gap || frame.imu_gated ? PairImu::kNotMeasured : PairImu::kMeasured;
+  const PairImu imu = imuMeasured(frame) ? PairImu::kMeasured : PairImu::kNotMeasured;
   Vector6d variance = effectiveLearnedVariance(*frame.learned, options_.learned, imu);
   if (frame.learned_rotation_floor) variance.tail<3>() = variance.tail<3>().cwiseMax(*frame.learned_rotation_floor);
   if (gyroMeasured(frame)) {
@@ -448,8 +448,10 @@ Vector6d SlidingWindowEstimator::learnedVariance(const WindowFrame& frame) const
   return variance;
 }
 
+bool SlidingWindowEstimator::imuMeasured(const WindowFrame& frame) { return !frame.imu_gap && !frame.imu_gated; }
+
 bool SlidingWindowEstimator::gyroMeasured(const WindowFrame& frame) const {
-  return !frame.imu_gap && !frame.imu_gated && options_.learned.gyro_measured_rotation_variance > 0.0;
+  return imuMeasured(frame) && options_.learned.gyro_measured_rotation_variance > 0.0;
 }
 
 bool SlidingWindowEstimator::learnedConsistentWithImu(const WindowFrame& prev, const WindowFrame& frame) const {
@@ -519,6 +521,7 @@ SlidingWindowEstimator::SolveResult SlidingWindowEstimator::solve(
     if (frame.learned) {
       const Vector6d variance = learnedVariance(frame);
       {
+        // Rotation entries only, which PairImu does not change.
         const Eigen::Vector3d predicted =
             effectiveLearnedVariance(*frame.learned, options_.learned, PairImu::kNotMeasured).tail<3>();
         if ((variance.tail<3>().array() > predicted.array()).any()) ++stats_.rotation_floored;

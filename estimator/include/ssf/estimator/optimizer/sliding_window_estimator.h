@@ -145,6 +145,8 @@ class SlidingWindowEstimator final : public Estimator {
   Vector6d learnedVariance(const WindowFrame& frame) const;
   /// The pair's IMU window is complete and trusted: gyro_measured_rotation_variance applies.
   bool gyroMeasured(const WindowFrame& frame) const;
+  /// The IMU measured the frame pair: neither a bridged hole nor a gated window.
+  static bool imuMeasured(const WindowFrame& frame);
   /// Whether `frame`'s learned measurement passes the outlier test at its IMU prediction from `prev`.
   bool learnedConsistentWithImu(const WindowFrame& prev, const WindowFrame& frame) const;
   void recordPose(const PendingFrame& frame);
