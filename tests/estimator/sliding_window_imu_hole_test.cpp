@@ -173,12 +173,7 @@ TEST(SlidingWindowImuHoles, HoleModelKeepsBiasesAndTrajectory) {
 class DriftingRotationSource final : public RelativePoseSource {
  public:
   DriftingRotationSource(const test::FeatureSimulation& sim, double drift_rad)
-      : inner_(sim, claimedVariance(), 13), drift_rad_(drift_rad) {}
-  static Vector6d claimedVariance() {
-    Vector6d v;
-    v << Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(std::pow(0.05 * M_PI / 180.0, 2));
-    return v;
-  }
+      : inner_(sim, test::confidentNetworkVariance(), 13), drift_rad_(drift_rad) {}
   std::string name() const override { return "drifting-rotation"; }
   void feedImu(const ImuSample& sample) override { inner_.feedImu(sample); }
   std::optional<RelativePoseMeasurement> feedFrame(const FrameInput& frame) override {

@@ -35,13 +35,8 @@ using test::TrajectoryErrors;
 class BadNetworkSource final : public RelativePoseSource {
  public:
   BadNetworkSource(const FeatureSimulation& sim, double drift_rad, int outlier_every, std::uint64_t seed)
-      : inner_(sim, claimedVariance(), seed), drift_rad_(drift_rad), outlier_every_(outlier_every) {}
+      : inner_(sim, test::confidentNetworkVariance(), seed), drift_rad_(drift_rad), outlier_every_(outlier_every) {}
 
-  static Vector6d claimedVariance() {
-    Vector6d v;
-    v << Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(std::pow(0.05 * M_PI / 180.0, 2));
-    return v;
-  }
   std::string name() const override { return "bad-network"; }
   void feedImu(const ImuSample& sample) override { inner_.feedImu(sample); }
   std::optional<RelativePoseMeasurement> feedFrame(const FrameInput& frame) override {

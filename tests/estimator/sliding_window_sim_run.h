@@ -159,4 +159,12 @@ inline Vector6d replayVariance() {
   return variance;
 }
 
+/// The variance a confident network claims, 1 cm and 0.05 deg per frame pair: the bad
+/// networks of the robustness tests claim it whatever their real errors are.
+inline Vector6d confidentNetworkVariance() {
+  Vector6d variance;
+  variance << Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(std::pow(0.05 * M_PI / 180.0, 2));
+  return variance;
+}
+
 }  // namespace ssf::test
