@@ -36,6 +36,7 @@ ssf_add_library(NAME optimizer
     src/optimizer/marginalization.cpp
     src/optimizer/se3_jacobian.cpp
     src/optimizer/relative_pose_factor.cpp
+    src/optimizer/gauss_markov_factor.cpp
     src/optimizer/reprojection_factor.cpp
     src/optimizer/sliding_window_options.cpp
     src/optimizer/robust_loss.cpp

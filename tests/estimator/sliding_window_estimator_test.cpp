@@ -164,5 +164,35 @@ TEST(LearnedResidualWeighting, CorrelationFramesInflateTranslationOnly) {
                InputError);
 }
 
+// The translation-bias split by hand: the slow part's std from the floored base variance
+// (no missing-input scales), capped; the white part (1 − α) of the weighted variance.
+TEST(LearnedResidualWeighting, TranslationBiasSplitsTheVariance) {
+  LearnedResidualOptions options;
+  options.translation_bias_correlation_frames = 30.0;
+  options.translation_bias_fraction = 0.75;
+  RelativePoseMeasurement m;
+  m.variance << 4e-4, 1e-4, 2e-7, 1e-6, 2e-6, 3e-6;
+  m.has_predicted_variance = true;
+  m.image_missing = true;   // scales the white part only
+  EXPECT_TRUE(learnedTranslationBiasStd(m, options).isApprox(Eigen::Vector3d(std::sqrt(3e-4), std::sqrt(7.5e-5), std::sqrt(7.5e-7)), 1e-12));
+  options.translation_bias_max_std_m = 0.01;
+  EXPECT_TRUE(learnedTranslationBiasStd(m, options).isApprox(Eigen::Vector3d(0.01, std::sqrt(7.5e-5), std::sqrt(7.5e-7)), 1e-12));
+  Vector6d variance;
+  variance << 4e-2, 1e-2, 1e-4, 1e-6, 2e-6, 3e-6;
+  Vector6d white;
+  white << 1e-2, 2.5e-3, 2.5e-5, 1e-6, 2e-6, 3e-6;
+  EXPECT_TRUE(whiteLearnedVariance(variance, options).isApprox(white, 1e-12));
+  // No predicted variance: the configured one.
+  RelativePoseMeasurement configured;
+  options.translation_bias_max_std_m = 0.0;
+  EXPECT_TRUE(learnedTranslationBiasStd(configured, options)
+                  .isApprox(Eigen::Vector3d::Constant(std::sqrt(0.75 * options.configured_translation_variance)), 1e-12));
+  for (const char* bad : {"    translation_bias_fraction: 1.0\n", "    translation_bias_correlation_frames: -1\n",
+                          "    translation_bias_max_std_m: -0.1\n",
+                          "    translation_bias_correlation_frames: 30\n    translation_correlation_frames: 100\n"}) {
+    EXPECT_THROW(parseSlidingWindowOptions(std::string("sliding_window:\n  learned:\n") + bad, "bad.yaml"), InputError) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace ssf::optimizer

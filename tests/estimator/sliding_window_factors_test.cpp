@@ -1,5 +1,5 @@
 // The sliding window's own factors: the SE(3) right Jacobian, the learned relative-pose
-// residual and the inverse-depth reprojection residual. Every analytic Jacobian is
+// residual (with and without the translation-bias state), the Gauss-Markov link and the inverse-depth reprojection residual. Every analytic Jacobian is
 // compared entry by entry with central differences taken *through the manifold*
 // (PoseManifold::Plus), i.e. the tangent Jacobian Ceres actually uses.
 #include <random>
@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "numeric_diff.h"
+#include "ssf/estimator/optimizer/gauss_markov_factor.h"
 #include "ssf/estimator/optimizer/pose_manifold.h"
 #include "ssf/estimator/optimizer/relative_pose_factor.h"
 #include "ssf/estimator/optimizer/reprojection_factor.h"
@@ -114,6 +115,121 @@ TEST(RelativePoseFactor, AnalyticJacobiansMatchNumericThroughTheManifold) {
     const Matrix6d Nj = test::centralDifference<6, 6>(residual_j, Vector6d::Zero(), 1e-7);
     SSF_EXPECT_MATRIX_NEAR(Ji.leftCols<6>(), Ni, 1e-5 * (1.0 + Ni.cwiseAbs().maxCoeff()));
     SSF_EXPECT_MATRIX_NEAR(Jj.leftCols<6>(), Nj, 1e-5 * (1.0 + Nj.cwiseAbs().maxCoeff()));
+  }
+}
+
+// The biased factor is the plain one with t_net − b as its measured translation.
+TEST(BiasedRelativePoseFactor, MeasuresTheTranslationLessTheBias) {
+  std::mt19937_64 rng(21);
+  const SE3 T_W_i = randomPose(rng, 3.0, 1.0);
+  const SE3 T_i_j = randomPose(rng, 0.2, 0.1);
+  const Eigen::Vector3d bias(0.03, -0.01, 0.02);
+  Vector6d variance;
+  variance << 1e-4, 4e-4, 1e-4, 1e-6, 1e-6, 4e-6;
+  const Matrix6d S = RelativePoseFactor::sqrtInformationFromVariance(variance);
+  // The network measured the truth plus the bias: zero residual at the true poses.
+  const BiasedRelativePoseFactor factor(SE3(T_i_j.rotation(), T_i_j.translation() + bias), S);
+  const PoseBlock xi = toBlock(T_W_i), xj = toBlock(T_W_i * T_i_j);
+  const double* params[] = {xi.data(), xj.data(), bias.data()};
+  Vector6d r;
+  ASSERT_TRUE(factor.Evaluate(params, r.data(), nullptr));
+  EXPECT_LT(r.norm(), 1e-9);
+  // Any other bias: exactly the plain factor with the corrected measurement.
+  const Eigen::Vector3d other(-0.02, 0.05, 0.01);
+  const double* params_other[] = {xi.data(), xj.data(), other.data()};
+  ASSERT_TRUE(factor.Evaluate(params_other, r.data(), nullptr));
+  const RelativePoseFactor plain(SE3(T_i_j.rotation(), T_i_j.translation() + bias - other), S);
+  Vector6d r_plain;
+  ASSERT_TRUE(plain.Evaluate(params, r_plain.data(), nullptr));
+  SSF_EXPECT_MATRIX_NEAR(r, r_plain, 1e-12);
+  EXPECT_GT(r.norm(), 1.0);
+}
+
+TEST(BiasedRelativePoseFactor, AnalyticJacobiansMatchNumericThroughTheManifold) {
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> n(0.0, 0.05);
+  for (int trial = 0; trial < 20; ++trial) {
+    const SE3 T_W_i = randomPose(rng, 5.0, 1.5);
+    const SE3 T_i_j = randomPose(rng, 0.3, 0.2);
+    const SE3 measured = T_i_j * randomPose(rng, 0.05, trial < 10 ? 0.05 : 0.5);
+    const Eigen::Vector3d bias(n(rng), n(rng), n(rng));
+    Matrix6d S = Matrix6d::Identity();
+    S.diagonal() << 10, 20, 5, 50, 40, 30;
+    S(0, 4) = 3.0;
+    const BiasedRelativePoseFactor factor(measured, S);
+    const PoseBlock xi = toBlock(T_W_i), xj = toBlock(T_W_i * T_i_j);
+
+    Vector6d r;
+    Eigen::Matrix<double, 6, kPoseSize, Eigen::RowMajor> Ji, Jj;
+    Eigen::Matrix<double, 6, 3, Eigen::RowMajor> Jb;
+    double* jac[] = {Ji.data(), Jj.data(), Jb.data()};
+    const double* params[] = {xi.data(), xj.data(), bias.data()};
+    ASSERT_TRUE(factor.Evaluate(params, r.data(), jac));
+    EXPECT_TRUE(Ji.col(6).isZero());
+    EXPECT_TRUE(Jj.col(6).isZero());
+
+    const auto evaluate = [&](const PoseBlock& a, const PoseBlock& b, const Eigen::Vector3d& c) {
+      const double* p[] = {a.data(), b.data(), c.data()};
+      Vector6d out;
+      factor.Evaluate(p, out.data(), nullptr);
+      return out;
+    };
+    const Matrix6d Ni = test::centralDifference<6, 6>(
+        [&](const Vector6d& d) { return evaluate(plus(xi, d), xj, bias); }, Vector6d::Zero(), 1e-7);
+    const Matrix6d Nj = test::centralDifference<6, 6>(
+        [&](const Vector6d& d) { return evaluate(xi, plus(xj, d), bias); }, Vector6d::Zero(), 1e-7);
+    const Eigen::Matrix<double, 6, 3> Nb = test::centralDifference<6, 3>(
+        [&](const Eigen::Vector3d& d) { return evaluate(xi, xj, Eigen::Vector3d(bias + d)); }, Eigen::Vector3d::Zero(), 1e-7);
+    SSF_EXPECT_MATRIX_NEAR(Ji.leftCols<6>(), Ni, 1e-5 * (1.0 + Ni.cwiseAbs().maxCoeff()));
+    SSF_EXPECT_MATRIX_NEAR(Jj.leftCols<6>(), Nj, 1e-5 * (1.0 + Nj.cwiseAbs().maxCoeff()));
+    SSF_EXPECT_MATRIX_NEAR(Jb, Nb, 1e-5 * (1.0 + Nb.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST(GaussMarkovFactor, ResidualAndJacobiansAreTheWhitenedInnovation) {
+  const GaussMarkovFactor factor(0.9, Eigen::Vector3d(0.1, 0.2, 0.5));
+  const Eigen::Vector3d b_i(1.0, -2.0, 0.5), b_j(1.0, 0.0, 0.0);
+  const double* params[] = {b_i.data(), b_j.data()};
+  Eigen::Vector3d r;
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> Ji, Jj;
+  double* jac[] = {Ji.data(), Jj.data()};
+  ASSERT_TRUE(factor.Evaluate(params, r.data(), jac));
+  // (b_j − 0.9 b_i) / σ_η by hand: (0.1 / 0.1, 1.8 / 0.2, −0.45 / 0.5).
+  SSF_EXPECT_MATRIX_NEAR(r, Eigen::Vector3d(1.0, 9.0, -0.9), 1e-12);
+  SSF_EXPECT_MATRIX_NEAR(Ji, Eigen::Matrix3d(Eigen::Vector3d(-9.0, -4.5, -1.8).asDiagonal()), 1e-12);
+  SSF_EXPECT_MATRIX_NEAR(Jj, Eigen::Matrix3d(Eigen::Vector3d(10.0, 5.0, 2.0).asDiagonal()), 1e-12);
+  EXPECT_THROW(GaussMarkovFactor(1.0, Eigen::Vector3d::Ones()), std::invalid_argument);
+  EXPECT_THROW(GaussMarkovFactor(0.5, Eigen::Vector3d(1.0, 0.0, 1.0)), std::invalid_argument);
+  EXPECT_THROW(GaussMarkovFactor::fromCorrelationTime(0.0, Eigen::Vector3d::Ones()), std::invalid_argument);
+}
+
+// A chain started at the stationary N(0, σ²) and linked by fromCorrelationTime factors is
+// the stationary process: every b_k has variance σ², and b_0, b_k correlate by φ^k.
+TEST(GaussMarkovFactor, ChainFromTheStationaryPriorStaysStationary) {
+  const double tau = 7.0;
+  const Eigen::Vector3d sigma(0.01, 0.02, 0.05);
+  const int K = 12;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3 * (K + 1), 3 * (K + 1));
+  H.topLeftCorner<3, 3>() = sigma.cwiseInverse().cwiseAbs2().asDiagonal();
+  const auto factor = GaussMarkovFactor::fromCorrelationTime(tau, sigma);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  for (int k = 1; k <= K; ++k) {
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> Ji, Jj;
+    double* jac[] = {Ji.data(), Jj.data()};
+    const double* params[] = {zero.data(), zero.data()};
+    Eigen::Vector3d r;
+    ASSERT_TRUE(factor->Evaluate(params, r.data(), jac));
+    Eigen::Matrix<double, 3, 6> J;
+    J << Ji, Jj;
+    H.block<6, 6>(3 * (k - 1), 3 * (k - 1)) += J.transpose() * J;
+  }
+  const Eigen::MatrixXd P = H.inverse();
+  const double phi = std::exp(-1.0 / tau);
+  for (int k = 0; k <= K; ++k) {
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(P(3 * k + a, 3 * k + a), sigma[a] * sigma[a], 1e-9 * sigma[a] * sigma[a]) << "k " << k;
+      EXPECT_NEAR(P(a, 3 * k + a), std::pow(phi, k) * sigma[a] * sigma[a], 1e-9 * sigma[a] * sigma[a]) << "k " << k;
+    }
   }
 }
 

@@ -8,11 +8,16 @@
 //    outliers at a tiny claimed variance and two holes in the IMU stream: with the
 //    gyro consistency check and the outlier test the window stays near the truth and
 //    reports no failure; without the check (rotation_consistency_frames = 0) the same
-//    run drifts away.
+//    run drifts away; the same with the translation-bias state on;
+//  - a network whose translation errors are a slow Gauss-Markov process (as the shipped
+//    networks' are, lag-1 correlation 0.94-1.00 on the car and MAV) while it claims them
+//    white: the translation-bias state estimates the slow part and beats the white
+//    weighting; on a white network it costs little.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -178,6 +183,94 @@ TEST(SlidingWindowLearnedRobustness, DriftingOverconfidentNetworkWithOutliersAnd
   EXPECT_LT(e.rotation_rmse_rad, 2.5 * M_PI / 180.0);
   // The check is what keeps it there.
   EXPECT_GT(e_unchecked.position_rmse_m, 3.0 * e.position_rmse_m);
+}
+
+/// The true relative poses with a slowly varying translation error e_k = φ e_{k−1} + η
+/// (stationary std `slow_std` per axis, correlation time `tau` pairs) on top of white
+/// noise (`white_std`), claiming the total variance slow² + white² as if it were white.
+class CorrelatedNetworkSource final : public RelativePoseSource {
+ public:
+  CorrelatedNetworkSource(const FeatureSimulation& sim, double slow_std, double white_std, double tau, std::uint64_t seed)
+      : inner_(sim, whiteVariance(white_std), seed), slow_std_(slow_std), white_std_(white_std),
+        phi_(std::exp(-1.0 / tau)), rng_(seed + 1) {
+    std::normal_distribution<double> normal(0.0, slow_std_);
+    for (int a = 0; a < 3; ++a) error_[a] = normal(rng_);   // started stationary
+  }
+
+  std::string name() const override { return "correlated-network"; }
+  void feedImu(const ImuSample& sample) override { inner_.feedImu(sample); }
+  std::optional<RelativePoseMeasurement> feedFrame(const FrameInput& frame) override {
+    std::optional<RelativePoseMeasurement> m = inner_.feedFrame(frame);
+    if (!m) return m;
+    std::normal_distribution<double> innovation(0.0, slow_std_ * std::sqrt(1.0 - phi_ * phi_));
+    for (int a = 0; a < 3; ++a) error_[a] = phi_ * error_[a] + innovation(rng_);
+    m->T_prev_curr = SE3(m->T_prev_curr.rotation(), m->T_prev_curr.translation() + error_);
+    m->variance.head<3>().setConstant(slow_std_ * slow_std_ + white_std_ * white_std_);
+    return m;
+  }
+  void reset() override { inner_.reset(); }
+
+ private:
+  static Vector6d whiteVariance(double white_std) {
+    Vector6d variance = test::replayVariance();
+    variance.head<3>().setConstant(white_std * white_std);
+    return variance;
+  }
+  test::GroundTruthReplaySource inner_;
+  double slow_std_, white_std_, phi_;
+  std::mt19937_64 rng_;
+  Eigen::Vector3d error_ = Eigen::Vector3d::Zero();
+};
+
+/// Mean per-pair relative translation error |R_{k-1}ᵀ(p_k − p_{k−1}) − truth| [m]: the
+/// paper's per-frame metric, which the network's slow error enters directly (the absolute
+/// drift it causes is not observable to an IMU and a relative-pose measurement alone).
+double meanPairTranslationError(const FeatureSimulation& sim, const Trajectory& trajectory) {
+  const TimestampNs td_ns = secondsToNs(sim.options().time_offset_s);
+  double sum = 0.0;
+  for (std::size_t k = 1; k < trajectory.size(); ++k) {
+    const SE3 truth_prev = sim.trueState(trajectory[k - 1].t_ns + td_ns).pose();
+    const SE3 truth = sim.trueState(trajectory[k].t_ns + td_ns).pose();
+    const Eigen::Vector3d estimated = (trajectory[k - 1].T_W_B.inverse() * trajectory[k].T_W_B).translation();
+    sum += (estimated - (truth_prev.inverse() * truth).translation()).norm();
+  }
+  return trajectory.size() > 1 ? sum / static_cast<double>(trajectory.size() - 1) : 0.0;
+}
+
+TEST(SlidingWindowLearnedBias, EstimatesASlowTranslationErrorTheWhiteWeightingFollows) {
+  const FeatureSimulation sim(test::simOptions(33, 20.0));
+  const double slow = 0.02, white = 0.005, tau = 30.0;
+  auto run = [&](double bias_frames, const std::shared_ptr<RelativePoseSource>& source) {
+    SlidingWindowOptions options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kHybrid);
+    options.learned.translation_bias_correlation_frames = bias_frames;
+    options.learned.translation_bias_fraction = slow * slow / (slow * slow + white * white);
+    SlidingWindowEstimator estimator(options, source);
+    return test::runFromGroundTruth(sim, estimator);
+  };
+  const RunResult white_weighting = run(0.0, std::make_shared<CorrelatedNetworkSource>(sim, slow, white, tau, 41));
+  const RunResult with_bias = run(tau, std::make_shared<CorrelatedNetworkSource>(sim, slow, white, tau, 41));
+  // The same bias state on a network whose errors are white (what the default assumes).
+  const RunResult on_white = run(tau, std::make_shared<test::GroundTruthReplaySource>(sim, test::replayVariance(), 7));
+  const RunResult default_on_white = run(0.0, std::make_shared<test::GroundTruthReplaySource>(sim, test::replayVariance(), 7));
+  const TrajectoryErrors e_on_white = test::trajectoryErrors(sim, on_white.trajectory);
+  const TrajectoryErrors e_default_on_white = test::trajectoryErrors(sim, default_on_white.trajectory);
+  ASSERT_TRUE(test::trajectoryErrors(sim, with_bias.trajectory).finite && e_on_white.finite);
+  const double pair_white = meanPairTranslationError(sim, white_weighting.trajectory);
+  const double pair_bias = meanPairTranslationError(sim, with_bias.trajectory);
+  std::cout << "slow translation error (2 cm per pair, tau 30 pairs; the network's own per-pair error ~3.4 cm): "
+            << "per-pair error with the white weighting " << pair_white << " m, with the bias state " << pair_bias
+            << " m; on a white network: rmse with the bias state " << e_on_white.position_rmse_m << " m, white weighting "
+            << e_default_on_white.position_rmse_m << " m\n";
+  EXPECT_TRUE(with_bias.diagnostics.failures.empty());
+  EXPECT_EQ(with_bias.trajectory.size(), sim.frames().size());
+  // Stated tolerances (measured: per pair 0.028 m white, 0.015 m with the state; on a white
+  // network RMSE 0.26 m against the default's 0.14 m): the state cuts the per-pair error
+  // the white weighting leaves by at least 40 %; on a white network it costs RMSE, since
+  // it takes α = 94 % of the claimed variance as slow and so trusts the network's average
+  // less, but at most 2x.
+  EXPECT_LT(pair_bias, 0.6 * pair_white);
+  EXPECT_LT(e_on_white.position_rmse_m, 2.0 * e_default_on_white.position_rmse_m);
+  EXPECT_TRUE(on_white.diagnostics.failures.empty());
 }
 
 // The floor formula by hand: white errors keep their mean square, a drift is counted

@@ -11,8 +11,9 @@ double learnedFusionWeight(const RelativePoseMeasurement& measurement, const Lea
   return options.gate_min_weight + (1.0 - options.gate_min_weight) * std::pow(v, options.gate_exponent);
 }
 
-Vector6d effectiveLearnedVariance(const RelativePoseMeasurement& measurement, const LearnedResidualOptions& options,
-                                  PairImu imu) {
+namespace {
+
+Vector6d baseVariance(const RelativePoseMeasurement& measurement, const LearnedResidualOptions& options) {
   Vector6d base;
   const bool predicted = options.use_predicted_variance && measurement.has_predicted_variance &&
                          measurement.variance.allFinite() && (measurement.variance.array() > 0.0).all();
@@ -22,6 +23,28 @@ Vector6d effectiveLearnedVariance(const RelativePoseMeasurement& measurement, co
     base << Eigen::Vector3d::Constant(options.configured_translation_variance),
         Eigen::Vector3d::Constant(options.configured_rotation_variance);
   }
+  return base;
+}
+
+}  // namespace
+
+Eigen::Vector3d learnedTranslationBiasStd(const RelativePoseMeasurement& measurement,
+                                          const LearnedResidualOptions& options) {
+  const Eigen::Vector3d base = baseVariance(measurement, options).head<3>().cwiseMax(options.min_translation_variance);
+  Eigen::Vector3d std_dev = (options.translation_bias_fraction * base).cwiseSqrt();
+  if (options.translation_bias_max_std_m > 0.0) std_dev = std_dev.cwiseMin(options.translation_bias_max_std_m);
+  return std_dev;
+}
+
+Vector6d whiteLearnedVariance(const Vector6d& variance, const LearnedResidualOptions& options) {
+  Vector6d white = variance;
+  white.head<3>() *= 1.0 - options.translation_bias_fraction;
+  return white;
+}
+
+Vector6d effectiveLearnedVariance(const RelativePoseMeasurement& measurement, const LearnedResidualOptions& options,
+                                  PairImu imu) {
+  Vector6d base = baseVariance(measurement, options);
   if (imu == PairImu::kMeasured) base.head<3>() *= options.translation_correlation_frames;
   base.head<3>() = base.head<3>().cwiseMax(options.min_translation_variance);
   base.tail<3>() = base.tail<3>().cwiseMax(options.min_rotation_variance);

@@ -7,11 +7,13 @@
 #include <stdexcept>
 
 #include <ceres/loss_function.h>
+#include <ceres/normal_prior.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
 
 #include "ssf/estimator/imu_propagation.h"
 #include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/estimator/optimizer/gauss_markov_factor.h"
 #include "ssf/estimator/optimizer/imu_factor.h"
 #include "ssf/estimator/optimizer/imu_preintegration.h"
 #include "ssf/estimator/optimizer/learned_residual_weighting.h"
@@ -43,6 +45,10 @@ struct SlidingWindowEstimator::WindowFrame {
   std::optional<RelativePoseMeasurement> learned;   ///< T_{B(prev) B(this)}
   std::optional<Eigen::Vector3d> learned_rotation_floor;   ///< [rad²] from the gyro check; nullopt: none yet
   Eigen::Vector3d p_predicted = Eigen::Vector3d::Zero();   ///< IMU prediction of the position, before the solve
+  // The learned translation-bias state (LearnedResidualOptions::translation_bias_*), when enabled.
+  std::array<double, 3> learned_bias{};            ///< b [m] in B(prev): the slow part of the network's error
+  std::optional<Eigen::Vector3d> bias_std;         ///< stationary std of b [m] (from this pair's network σ)
+  bool bias_prior = false;                         ///< the window's first b: N(0, bias_std²) (a start or a fallback)
 
   SE3 T_W_B() const {
     return SE3(Eigen::Quaterniond(pose[6], pose[3], pose[4], pose[5]), Eigen::Vector3d(pose[0], pose[1], pose[2]));
@@ -125,6 +131,14 @@ std::string SlidingWindowEstimator::name() const {
 
 bool SlidingWindowEstimator::usesLearned() const { return options_.mode != SlidingWindowMode::kClassical; }
 bool SlidingWindowEstimator::usesVisual() const { return options_.mode != SlidingWindowMode::kHybrid; }
+bool SlidingWindowEstimator::usesLearnedBias() const {
+  return usesLearned() && options_.learned.translation_bias_correlation_frames > 0.0;
+}
+
+Eigen::Vector3d SlidingWindowEstimator::biasStd(const WindowFrame& frame) const {
+  if (frame.bias_std) return *frame.bias_std;
+  return learnedTranslationBiasStd(RelativePoseMeasurement{}, options_.learned);   // the configured variance
+}
 
 void SlidingWindowEstimator::initializeFromState(const ImuState& state) {
   init_state_ = state;
@@ -231,6 +245,8 @@ void SlidingWindowEstimator::startWindow(const ImuState& state, const PendingFra
   first->v() = state.v_W;
   first->bg() = state.gyro_bias;
   first->ba() = state.accel_bias;
+  first->bias_prior = true;
+  if (frame.learned) first->bias_std = learnedTranslationBiasStd(*frame.learned, options_.learned);
 
   // The gauge prior: r = diag(1/σ) (x ⊟ x0) on the first frame's two blocks.
   const InitialStdOptions& s = options_.initial_std;
@@ -343,6 +359,15 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
     next->v() = prev.v() + kGravityW * dt + R_i * preintegration->deltaVelocity();
     next->bg() = prev.bg();
     next->ba() = prev.ba();
+  }
+  if (usesLearnedBias()) {
+    const double phi = std::exp(-1.0 / options_.learned.translation_bias_correlation_frames);
+    Eigen::Map<Eigen::Vector3d>(next->learned_bias.data()) = phi * Eigen::Map<const Eigen::Vector3d>(prev.learned_bias.data());
+    next->bias_std = prev.bias_std;
+    if (frame.learned && frame.learned->variance.allFinite()) {
+      next->bias_std = learnedTranslationBiasStd(*frame.learned, options_.learned);
+    }
+    if (!prev.bias_std) prev.bias_std = next->bias_std;
   }
   next->preintegration = std::move(preintegration);
   if (frame.learned && frame.learned->t_prev_ns == prev.t_cam_ns && frame.learned->T_prev_curr.translation().allFinite() &&
@@ -457,7 +482,12 @@ bool SlidingWindowEstimator::gyroMeasured(const WindowFrame& frame) const {
 bool SlidingWindowEstimator::learnedConsistentWithImu(const WindowFrame& prev, const WindowFrame& frame) const {
   // Residual of the learned factor at the prediction, in the factor's own tangent order.
   const SE3 T_i_j_predicted = prev.T_W_B().inverse() * frame.T_W_B();
-  const Vector6d error = (frame.learned->T_prev_curr.inverse() * T_i_j_predicted).log();
+  SE3 measured = frame.learned->T_prev_curr;
+  if (usesLearnedBias()) {
+    // The slow error the window expects on this pair (φ b of the previous frame).
+    measured = SE3(measured.rotation(), measured.translation() - Eigen::Map<const Eigen::Vector3d>(frame.learned_bias.data()));
+  }
+  const Vector6d error = (measured.inverse() * T_i_j_predicted).log();
   const auto& cov = frame.preintegration->covariance();
   const double dt = frame.preintegration->deltaTime();
   Vector6d variance = learnedVariance(frame);
@@ -503,8 +533,15 @@ SlidingWindowEstimator::SolveResult SlidingWindowEstimator::solve(
   for (auto& frame : window_) {
     problem.AddParameterBlock(frame->pose.data(), kPoseSize, pose_manifold_.get());
     problem.AddParameterBlock(frame->speed_bias.data(), kSpeedBiasSize);
+    if (usesLearnedBias()) problem.AddParameterBlock(frame->learned_bias.data(), 3);
   }
   if (prior_) add(prior_.get(), nullptr, prior_->parameterBlocks());
+  if (usesLearnedBias() && window_.front()->bias_prior) {
+    const Eigen::Vector3d std_dev = biasStd(*window_.front());
+    owned_costs.push_back(std::make_unique<ceres::NormalPrior>(ceres::Matrix(std_dev.cwiseInverse().asDiagonal()),
+                                                               ceres::Vector::Zero(3)));
+    add(owned_costs.back().get(), nullptr, {window_.front()->learned_bias.data()});
+  }
 
   const RepropagationThresholds thresholds;
   for (std::size_t k = 1; k < window_.size(); ++k) {
@@ -528,10 +565,22 @@ SlidingWindowEstimator::SolveResult SlidingWindowEstimator::solve(
         if (gyroMeasured(frame)) ++stats_.gyro_measured_rotations;
         stats_.rotation_inflation_log += (variance.tail<3>().array() / predicted.array()).log().mean();
       }
-      owned_costs.push_back(std::make_unique<RelativePoseFactor>(frame.learned->T_prev_curr,
-                                                                 RelativePoseFactor::sqrtInformationFromVariance(variance)));
-      add(owned_costs.back().get(), learned_loss_.get(), {prev.pose.data(), frame.pose.data()});
+      if (usesLearnedBias()) {
+        owned_costs.push_back(std::make_unique<BiasedRelativePoseFactor>(
+            frame.learned->T_prev_curr,
+            RelativePoseFactor::sqrtInformationFromVariance(whiteLearnedVariance(variance, options_.learned))));
+        add(owned_costs.back().get(), learned_loss_.get(), {prev.pose.data(), frame.pose.data(), frame.learned_bias.data()});
+      } else {
+        owned_costs.push_back(std::make_unique<RelativePoseFactor>(frame.learned->T_prev_curr,
+                                                                   RelativePoseFactor::sqrtInformationFromVariance(variance)));
+        add(owned_costs.back().get(), learned_loss_.get(), {prev.pose.data(), frame.pose.data()});
+      }
       ++stats_.learned_factors;
+    }
+    if (usesLearnedBias()) {
+      owned_costs.push_back(
+          GaussMarkovFactor::fromCorrelationTime(options_.learned.translation_bias_correlation_frames, biasStd(frame)));
+      add(owned_costs.back().get(), nullptr, {prev.learned_bias.data(), frame.learned_bias.data()});
     }
   }
 
@@ -801,12 +850,12 @@ void SlidingWindowEstimator::marginalizeOldest(const std::vector<Residual>& resi
   Marginalizer marginalizer;
   for (auto& frame : window_) marginalizer.setPoseBlock(frame->pose.data());
   std::vector<double*> dropped = {oldest.pose.data(), oldest.speed_bias.data()};
+  if (usesLearnedBias()) dropped.push_back(oldest.learned_bias.data());
   std::unordered_set<std::uint64_t> marginalized_tracks;
   for (const Residual& residual : residuals) {
-    const bool touches = std::find(residual.blocks.begin(), residual.blocks.end(), oldest.pose.data()) !=
-                             residual.blocks.end() ||
-                         std::find(residual.blocks.begin(), residual.blocks.end(), oldest.speed_bias.data()) !=
-                             residual.blocks.end();
+    const bool touches = std::any_of(residual.blocks.begin(), residual.blocks.end(), [&](const double* block) {
+      return block == oldest.pose.data() || block == oldest.speed_bias.data() || block == oldest.learned_bias.data();
+    });
     // The old prior always joins: its information carries over into the new one.
     if (!touches && residual.cost != prior_.get()) continue;
     if (residual.visual) {
@@ -841,6 +890,7 @@ void SlidingWindowEstimator::marginalizeOldest(const std::vector<Residual>& resi
   dropOldestFrame(with_features);
   if (!prior_ok) {
     WindowFrame& first = *window_.front();
+    first.bias_prior = true;
     const InitialStdOptions& s = options_.initial_std;
     Eigen::Matrix<double, 15, 1> std_dev;
     std_dev << Eigen::Vector3d::Constant(s.position_m), Eigen::Vector3d::Constant(s.attitude_rad),

@@ -30,6 +30,17 @@ std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
   if (!(l.min_translation_variance > 0.0)) return fail("learned.min_translation_variance", "must be > 0");
   if (!(l.min_rotation_variance > 0.0)) return fail("learned.min_rotation_variance", "must be > 0");
   if (!(l.translation_correlation_frames >= 1.0)) return fail("learned.translation_correlation_frames", "must be >= 1");
+  if (!(l.translation_bias_correlation_frames >= 0.0)) {
+    return fail("learned.translation_bias_correlation_frames", "must be >= 0");
+  }
+  if (!(l.translation_bias_fraction > 0.0 && l.translation_bias_fraction < 1.0)) {
+    return fail("learned.translation_bias_fraction", "must be in (0, 1)");
+  }
+  if (!(l.translation_bias_max_std_m >= 0.0)) return fail("learned.translation_bias_max_std_m", "must be >= 0");
+  if (l.translation_bias_correlation_frames > 0.0 && l.translation_correlation_frames != 1.0) {
+    return fail("learned.translation_correlation_frames",
+                "must be 1 when learned.translation_bias_correlation_frames > 0 (the bias state models the correlation)");
+  }
   if (!(l.image_missing_variance_scale >= 1.0)) return fail("learned.image_missing_variance_scale", "must be >= 1");
   if (!(l.imu_missing_variance_scale >= 1.0)) return fail("learned.imu_missing_variance_scale", "must be >= 1");
   if (!(l.gate_min_weight > 0.0 && l.gate_min_weight <= 1.0)) return fail("learned.gate_min_weight", "must be in (0, 1]");

@@ -18,4 +18,14 @@ enum class PairImu { kMeasured, kNotMeasured };
 Vector6d effectiveLearnedVariance(const RelativePoseMeasurement& measurement, const LearnedResidualOptions& options,
                                   PairImu imu);
 
+/// With the translation-bias state (translation_bias_correlation_frames > 0): the
+/// stationary std of the slow error b, sqrt(α · max(base, floor)) per axis [m], at most
+/// translation_bias_max_std_m when that is > 0.
+Eigen::Vector3d learnedTranslationBiasStd(const RelativePoseMeasurement& measurement,
+                                          const LearnedResidualOptions& options);
+
+/// The variance the biased factor is whitened with: `variance` (effectiveLearnedVariance,
+/// plus any rotation floors) with its translation entries times (1 − α).
+Vector6d whiteLearnedVariance(const Vector6d& variance, const LearnedResidualOptions& options);
+
 }  // namespace ssf::optimizer

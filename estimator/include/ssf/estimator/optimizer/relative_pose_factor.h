@@ -8,6 +8,12 @@
 //   ∂r/∂δ_j =  S Jr⁻¹(r) · diag(R_jᵀ, I)
 //   ∂r/∂δ_i = −S Jr⁻¹(r) · Ad(T_j⁻¹ T_i) · diag(R_iᵀ, I)
 // (E Exp(ξ_j) on the right; T_i Exp(ξ_i) gives E Exp(−Ad(T_ij⁻¹) ξ_i)).
+//
+// BiasedRelativePoseFactor adds the network's slowly varying translation error b as a
+// state (a 3-vector block, [m] in B(i); gauss_markov_factor.h links consecutive ones): the
+// measured translation is t_net − b, so ΔT_b = (R_net, t_net − b) and
+//   r = S · Log(ΔT_b⁻¹ · T_i⁻¹ · T_j),   ∂r/∂b = S Jr⁻¹(r) · [R_ijᵀ; 0]
+// (b moves E's translation by R_netᵀ δb = E's right perturbation ρ = R_Eᵀ R_netᵀ δb = R_ijᵀ δb).
 #include <ceres/sized_cost_function.h>
 
 #include "ssf/estimator/optimizer/pose_manifold.h"
@@ -31,5 +37,23 @@ class RelativePoseFactor final : public ceres::SizedCostFunction<6, kPoseSize, k
   SE3 T_j_i_measured_;   ///< ΔT⁻¹
   Matrix6d sqrt_information_;
 };
+
+class BiasedRelativePoseFactor final : public ceres::SizedCostFunction<6, kPoseSize, kPoseSize, 3> {
+ public:
+  BiasedRelativePoseFactor(const SE3& T_i_j_measured, const Matrix6d& sqrt_information)
+      : T_i_j_measured_(T_i_j_measured), sqrt_information_(sqrt_information) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  SE3 T_i_j_measured_;   ///< ΔT, before the bias is taken off its translation
+  Matrix6d sqrt_information_;
+};
+
+/// The residual and pose Jacobians both factors share: r = S · Log(T_j_i_measured · T_i⁻¹ T_j).
+/// `error` receives the unweighted tangent error; `S_Jr_inv` (may be null) S · Jr⁻¹(error).
+bool evaluateRelativePose(const SE3& T_j_i_measured, const Matrix6d& sqrt_information, double const* pose_i,
+                          double const* pose_j, double* residuals, double* jacobian_i, double* jacobian_j,
+                          Matrix6d* S_Jr_inv, SE3* T_i_j);
 
 }  // namespace ssf::optimizer

@@ -5,7 +5,9 @@
 // Residuals, by mode (SlidingWindowMode):
 //  - IMU preintegration factors between consecutive frames (imu_factor.h), always;
 //  - learned relative poses T_{B(k-1) B(k)} from a RelativePoseSource (relative_pose_factor.h,
-//    weighted as LearnedResidualOptions documents), in hybrid and full modes;
+//    weighted as LearnedResidualOptions documents), in hybrid and full modes; optionally
+//    with a third block per frame, the network's slow translation error, linked between
+//    frames by a Gauss-Markov factor (gauss_markov_factor.h) and marginalized with its frame;
 //  - inverse-depth reprojection of KLT tracks (reprojection_factor.h), anchored in the
 //    first window frame that saw the track, in classical and full modes;
 //  - the marginalization prior (marginalization.h): when the window exceeds N frames the
@@ -113,6 +115,10 @@ class SlidingWindowEstimator final : public Estimator {
 
   bool usesLearned() const;
   bool usesVisual() const;
+  /// The learned translation-bias state is on (hybrid / full with translation_bias_correlation_frames > 0).
+  bool usesLearnedBias() const;
+  /// The stationary std of a frame's learned translation bias (its network σ, else the configured one).
+  Eigen::Vector3d biasStd(const WindowFrame& frame) const;
   bool imuCovers(TimestampNs t_imu_ns) const;
   void processPending();
   void processFrame(const PendingFrame& frame);

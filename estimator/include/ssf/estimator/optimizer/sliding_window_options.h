@@ -82,6 +82,24 @@ struct LearnedResidualOptions {
   /// or missing IMU windows the network's translation is what re-anchors the velocity. The
   /// model that serves both is a network-error state in the window (issue 9's note).
   double translation_correlation_frames = 1.0;
+  /// The network's translation error as a window state (colored-noise augmentation,
+  /// gauss_markov_factor.h): each frame carries b_k [m, 3], the slowly varying part of its
+  /// learned translation's error, b_k = φ b_{k−1} + η with φ = exp(−1/τ), τ this many
+  /// frames; the learned factor measures t_net − b_k (BiasedRelativePoseFactor). Of the
+  /// translation variance σ² (base, floored; before c and the scales), the share α =
+  /// translation_bias_fraction is the stationary variance of b, the rest, (1 − α) σ² · s_image
+  /// · s_imu / w, the white part the factor is weighted with. Unlike c, which weakens every
+  /// measurement, the slow error is estimated: where the IMU holds the velocity, b takes up
+  /// the network's drift; after a shifted or missing IMU window, b is still known from the
+  /// frames before, so the network re-anchors the velocity with its white precision. The
+  /// window's first b gets a prior N(0, α σ²). 0 disables [frames]; needs c = 1.
+  double translation_bias_correlation_frames = 0.0;
+  double translation_bias_fraction = 0.9;          ///< α [-] in (0, 1)
+  /// Cap on the stationary std of b per axis [m]; 0: none. Why: the networks' claimed
+  /// translation σ is wide along the direction of motion (shipped soft network, median σ_x
+  /// 0.30 m on the car, 0.09 m hand-held, against per-pair errors of 0.06-0.08 m), and a
+  /// b allowed that large absorbs a velocity error the IMU cannot see.
+  double translation_bias_max_std_m = 0.0;
   double min_rotation_variance = 1e-8;            ///< floor on any rotation variance [rad^2]
   double image_missing_variance_scale = 100.0;    ///< s_image [-] (>= 1)
   double imu_missing_variance_scale = 4.0;        ///< s_imu [-] (>= 1)
