@@ -45,6 +45,7 @@ ssf_add_library(NAME optimizer
     src/optimizer/sliding_window_config.cpp
     src/optimizer/replayed_relative_pose_source.cpp
     src/optimizer/learned_rotation_consistency.cpp
+    src/optimizer/learned_translation_whiteness.cpp
 
   LINK_PUBLIC ssf::estimator Ceres::ceres
   LINK_PRIVATE yaml-cpp)

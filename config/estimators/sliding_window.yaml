@@ -26,9 +26,11 @@ sliding_window:
     configured_rotation_variance: 3.0e-5      # [rad^2] per axis
     min_translation_variance: 1.0e-6          # [m^2] floor
     translation_correlation_frames: 1.0       # translation variance x this: frames over which the network's errors stay correlated (>= 1)
-    translation_bias_correlation_frames: 0.0  # the network's slow translation error as a window state, Gauss-Markov with this correlation time [frames] (0 disables; needs translation_correlation_frames 1)
-    translation_bias_fraction: 0.9            #   share of the translation variance that is the slow part (stationary variance of the state)
-    translation_bias_max_std_m: 0.0           #   [m] cap on the state's stationary std per axis (0: none)
+    translation_bias_correlation_frames: 30.0 # the network's slow translation error as a window state, Gauss-Markov with this correlation time [frames] (0 disables; needs translation_correlation_frames 1)
+    translation_bias_fraction: 0.9            #   largest share of the translation variance that is the slow part (stationary variance of the state)
+    translation_bias_max_std_m: 0.03          #   [m] cap on the state's stationary std per axis (0: none)
+    translation_bias_whiteness_frames: 40     #   the slow share measured online over this many pairs (network vs IMU error differences); 0: fixed at the largest
+    translation_bias_whiteness_min_samples: 5 #   pairs before that measurement applies
     min_rotation_variance: 1.0e-8             # [rad^2] floor
     image_missing_variance_scale: 100.0       # the network saw a zero image
     imu_missing_variance_scale: 4.0           # the network saw a zero IMU window

@@ -1,5 +1,5 @@
 # sliding_window.yaml with the learned translation weighted for its time-correlated errors
-# (learned.translation_correlation_frames 100; the meaning of every field is in
+# (learned.translation_correlation_frames 100, the translation-bias state off; the meaning of every field is in
 # estimator/include/ssf/estimator/optimizer/sliding_window_options.h). Not the default: on the
 # tuning worlds (simulator seeds 9001-9003, 9011-9014) and the held-out ones (71-74,
 # config/experiments/hybrid_heldout.yaml runs both) it cuts hybrid-soft / hybrid-hard's
@@ -33,8 +33,10 @@ sliding_window:
     min_translation_variance: 1.0e-6          # [m^2] floor
     translation_correlation_frames: 100.0       # translation variance x this: frames over which the network's errors stay correlated (>= 1)
     translation_bias_correlation_frames: 0.0  # the network's slow translation error as a window state, Gauss-Markov with this correlation time [frames] (0 disables; needs translation_correlation_frames 1)
-    translation_bias_fraction: 0.9            #   share of the translation variance that is the slow part (stationary variance of the state)
+    translation_bias_fraction: 0.9            #   largest share of the translation variance that is the slow part (stationary variance of the state)
     translation_bias_max_std_m: 0.0           #   [m] cap on the state's stationary std per axis (0: none)
+    translation_bias_whiteness_frames: 40     #   the slow share measured online over this many pairs (network vs IMU error differences); 0: fixed at the largest
+    translation_bias_whiteness_min_samples: 5 #   pairs before that measurement applies
     min_rotation_variance: 1.0e-8             # [rad^2] floor
     image_missing_variance_scale: 100.0       # the network saw a zero image
     imu_missing_variance_scale: 4.0           # the network saw a zero IMU window

@@ -169,26 +169,32 @@ TEST(LearnedResidualWeighting, CorrelationFramesInflateTranslationOnly) {
 TEST(LearnedResidualWeighting, TranslationBiasSplitsTheVariance) {
   LearnedResidualOptions options;
   options.translation_bias_correlation_frames = 30.0;
-  options.translation_bias_fraction = 0.75;
   RelativePoseMeasurement m;
   m.variance << 4e-4, 1e-4, 2e-7, 1e-6, 2e-6, 3e-6;
   m.has_predicted_variance = true;
   m.image_missing = true;   // scales the white part only
-  EXPECT_TRUE(learnedTranslationBiasStd(m, options).isApprox(Eigen::Vector3d(std::sqrt(3e-4), std::sqrt(7.5e-5), std::sqrt(7.5e-7)), 1e-12));
+  const Eigen::Vector3d alpha = Eigen::Vector3d::Constant(0.75);
+  options.translation_bias_max_std_m = 0.0;
+  EXPECT_TRUE(learnedTranslationBiasStd(m, options, alpha).isApprox(Eigen::Vector3d(std::sqrt(3e-4), std::sqrt(7.5e-5), std::sqrt(7.5e-7)), 1e-12));
   options.translation_bias_max_std_m = 0.01;
-  EXPECT_TRUE(learnedTranslationBiasStd(m, options).isApprox(Eigen::Vector3d(0.01, std::sqrt(7.5e-5), std::sqrt(7.5e-7)), 1e-12));
+  EXPECT_TRUE(learnedTranslationBiasStd(m, options, alpha).isApprox(Eigen::Vector3d(0.01, std::sqrt(7.5e-5), std::sqrt(7.5e-7)), 1e-12));
+  // Per-axis α (what the whiteness check gives).
+  options.translation_bias_max_std_m = 0.0;
+  EXPECT_TRUE(learnedTranslationBiasStd(m, options, Eigen::Vector3d(0.25, 0.5, 1.0))
+                  .isApprox(Eigen::Vector3d(1e-2, std::sqrt(5e-5), 1e-3), 1e-12));   // z: the floored 1e-6
   Vector6d variance;
   variance << 4e-2, 1e-2, 1e-4, 1e-6, 2e-6, 3e-6;
   Vector6d white;
   white << 1e-2, 2.5e-3, 2.5e-5, 1e-6, 2e-6, 3e-6;
-  EXPECT_TRUE(whiteLearnedVariance(variance, options).isApprox(white, 1e-12));
+  EXPECT_TRUE(whiteLearnedVariance(variance, alpha).isApprox(white, 1e-12));
   // No predicted variance: the configured one.
   RelativePoseMeasurement configured;
   options.translation_bias_max_std_m = 0.0;
-  EXPECT_TRUE(learnedTranslationBiasStd(configured, options)
+  EXPECT_TRUE(learnedTranslationBiasStd(configured, options, alpha)
                   .isApprox(Eigen::Vector3d::Constant(std::sqrt(0.75 * options.configured_translation_variance)), 1e-12));
   for (const char* bad : {"    translation_bias_fraction: 1.0\n", "    translation_bias_correlation_frames: -1\n",
-                          "    translation_bias_max_std_m: -0.1\n",
+                          "    translation_bias_max_std_m: -0.1\n", "    translation_bias_whiteness_frames: -1\n",
+                          "    translation_bias_whiteness_min_samples: 0\n",
                           "    translation_bias_correlation_frames: 30\n    translation_correlation_frames: 100\n"}) {
     EXPECT_THROW(parseSlidingWindowOptions(std::string("sliding_window:\n  learned:\n") + bad, "bad.yaml"), InputError) << bad;
   }

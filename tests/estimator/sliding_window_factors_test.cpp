@@ -143,6 +143,13 @@ TEST(BiasedRelativePoseFactor, MeasuresTheTranslationLessTheBias) {
   ASSERT_TRUE(plain.Evaluate(params, r_plain.data(), nullptr));
   SSF_EXPECT_MATRIX_NEAR(r, r_plain, 1e-12);
   EXPECT_GT(r.norm(), 1.0);
+  // A zero gain leaves that axis' bias out: y and z white, only x corrected.
+  const BiasedRelativePoseFactor partial(SE3(T_i_j.rotation(), T_i_j.translation() + bias), S, Eigen::Vector3d(1, 0, 0));
+  ASSERT_TRUE(partial.Evaluate(params_other, r.data(), nullptr));
+  const RelativePoseFactor plain_partial(
+      SE3(T_i_j.rotation(), T_i_j.translation() + bias - Eigen::Vector3d(other.x(), 0.0, 0.0)), S);
+  ASSERT_TRUE(plain_partial.Evaluate(params, r_plain.data(), nullptr));
+  SSF_EXPECT_MATRIX_NEAR(r, r_plain, 1e-12);
 }
 
 TEST(BiasedRelativePoseFactor, AnalyticJacobiansMatchNumericThroughTheManifold) {
@@ -156,7 +163,7 @@ TEST(BiasedRelativePoseFactor, AnalyticJacobiansMatchNumericThroughTheManifold) 
     Matrix6d S = Matrix6d::Identity();
     S.diagonal() << 10, 20, 5, 50, 40, 30;
     S(0, 4) = 3.0;
-    const BiasedRelativePoseFactor factor(measured, S);
+    const BiasedRelativePoseFactor factor(measured, S, trial % 3 == 0 ? Eigen::Vector3d(1, 0, 1) : Eigen::Vector3d::Ones());
     const PoseBlock xi = toBlock(T_W_i), xj = toBlock(T_W_i * T_i_j);
 
     Vector6d r;

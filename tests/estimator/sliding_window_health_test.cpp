@@ -143,6 +143,7 @@ TEST(SlidingWindowHealth, ImuGateNeedsTheChiSquareQuantileInHybridMode) {
   auto gated_windows = [&](double confidence) {
     SlidingWindowOptions options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kHybrid);
     options.learned.translation_correlation_frames = 100.0;
+    options.learned.translation_bias_correlation_frames = 0.0;   // c instead of the bias state
     options.imu_gate_confidence = confidence;
     auto source = std::make_shared<test::GroundTruthReplaySource>(sim, test::replayVariance(), 7);
     SlidingWindowEstimator estimator(options, source);

@@ -11,8 +11,8 @@
 //    run drifts away; the same with the translation-bias state on;
 //  - a network whose translation errors are a slow Gauss-Markov process (as the shipped
 //    networks' are, lag-1 correlation 0.94-1.00 on the car and MAV) while it claims them
-//    white: the translation-bias state estimates the slow part and beats the white
-//    weighting; on a white network it costs little.
+//    white: the translation-bias state (the default) estimates the slow part and beats the
+//    white weighting; on a white network the whiteness check turns it off.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -23,6 +23,7 @@
 
 #include "sliding_window_sim_run.h"
 #include "ssf/estimator/optimizer/learned_rotation_consistency.h"
+#include "ssf/estimator/optimizer/learned_translation_whiteness.h"
 #include "ssf/estimator/optimizer/replayed_relative_pose_source.h"
 #include "ssf/evaluation/relative_pose_csv.h"
 #include "test_data.h"
@@ -244,6 +245,7 @@ TEST(SlidingWindowLearnedBias, EstimatesASlowTranslationErrorTheWhiteWeightingFo
     SlidingWindowOptions options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kHybrid);
     options.learned.translation_bias_correlation_frames = bias_frames;
     options.learned.translation_bias_fraction = slow * slow / (slow * slow + white * white);
+    options.learned.translation_bias_max_std_m = 0.0;
     SlidingWindowEstimator estimator(options, source);
     return test::runFromGroundTruth(sim, estimator);
   };
@@ -260,17 +262,62 @@ TEST(SlidingWindowLearnedBias, EstimatesASlowTranslationErrorTheWhiteWeightingFo
   std::cout << "slow translation error (2 cm per pair, tau 30 pairs; the network's own per-pair error ~3.4 cm): "
             << "per-pair error with the white weighting " << pair_white << " m, with the bias state " << pair_bias
             << " m; on a white network: rmse with the bias state " << e_on_white.position_rmse_m << " m, white weighting "
-            << e_default_on_white.position_rmse_m << " m\n";
+            << e_default_on_white.position_rmse_m << " m (slow share "
+            << on_white.diagnostics.counters.at("learned_translation_slow_share") << ", on the correlated network "
+            << with_bias.diagnostics.counters.at("learned_translation_slow_share") << ")\n";
   EXPECT_TRUE(with_bias.diagnostics.failures.empty());
   EXPECT_EQ(with_bias.trajectory.size(), sim.frames().size());
-  // Stated tolerances (measured: per pair 0.028 m white, 0.015 m with the state; on a white
-  // network RMSE 0.26 m against the default's 0.14 m): the state cuts the per-pair error
-  // the white weighting leaves by at least 40 %; on a white network it costs RMSE, since
-  // it takes α = 94 % of the claimed variance as slow and so trusts the network's average
-  // less, but at most 2x.
+  // Stated tolerances (measured: per pair 0.028 m white, 0.015 m with the state, slow share
+  // 0.83; on a white network RMSE 0.135 m against the white weighting's 0.144 m, slow share
+  // 0.02): the state cuts the per-pair error the white weighting leaves by at least 40 %;
+  // on a white network the whiteness check keeps it white, costing at most 25 % RMSE.
   EXPECT_LT(pair_bias, 0.6 * pair_white);
-  EXPECT_LT(e_on_white.position_rmse_m, 2.0 * e_default_on_white.position_rmse_m);
+  EXPECT_LT(e_on_white.position_rmse_m, 1.25 * e_default_on_white.position_rmse_m);
+  EXPECT_GT(with_bias.diagnostics.counters.at("learned_translation_slow_share"), 0.6);
+  EXPECT_LT(on_white.diagnostics.counters.at("learned_translation_slow_share"), 0.1);
   EXPECT_TRUE(on_white.diagnostics.failures.empty());
+}
+
+// The white share by hand: white errors of the claimed size give 1, a constant error 0, a
+// slow Gauss-Markov error about (1 − φ); too few samples give nothing.
+TEST(LearnedTranslationWhiteness, WhiteShareOfTheClaimedVariance) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double sigma = 0.02;
+  const Eigen::Vector3d claimed = Eigen::Vector3d::Constant(sigma * sigma);
+  LearnedTranslationWhiteness white(2000, 5);
+  LearnedTranslationWhiteness slow(2000, 5);
+  EXPECT_FALSE(white.whiteShare());
+  const double phi = std::exp(-1.0 / 30.0);
+  Eigen::Vector3d e_white_prev = Eigen::Vector3d::Zero(), e_slow = Eigen::Vector3d::Zero(), e_slow_prev;
+  for (int a = 0; a < 3; ++a) e_slow[a] = sigma * normal(rng);
+  for (int k = 0; k < 2001; ++k) {
+    Eigen::Vector3d e_white;
+    for (int a = 0; a < 3; ++a) e_white[a] = sigma * normal(rng);
+    e_slow_prev = e_slow;
+    for (int a = 0; a < 3; ++a) e_slow[a] = phi * e_slow[a] + sigma * std::sqrt(1.0 - phi * phi) * normal(rng);
+    if (k > 0) {
+      white.add(e_white - e_white_prev, 2.0 * claimed);
+      slow.add(e_slow - e_slow_prev, 2.0 * claimed);
+    }
+    e_white_prev = e_white;
+  }
+  ASSERT_TRUE(white.whiteShare() && slow.whiteShare());
+  // 2000 samples: the sample median of χ²(1) scatters by ~5 % relative (1 / (2 sqrt(n) f(m)) / m,
+  // f the density at the median m = 0.455), more for overlapping differences: 0.2 is > 3σ.
+  EXPECT_TRUE(((white.whiteShare()->array() - 1.0).abs() < 0.2).all()) << white.whiteShare()->transpose();
+  EXPECT_TRUE(((slow.whiteShare()->array() - (1.0 - phi)).abs() < 0.01).all()) << slow.whiteShare()->transpose();
+  const double bound = 1.0 + 2.0 * 2.33 / std::sqrt(2000.0);
+  EXPECT_TRUE(white.whiteShareUpperBound()->isApprox(*white.whiteShare() * bound, 1e-12));
+  LearnedTranslationWhiteness constant(10, 3);
+  constant.add(Eigen::Vector3d::Zero(), claimed);
+  constant.add(Eigen::Vector3d::Zero(), claimed);
+  EXPECT_FALSE(constant.whiteShare());
+  constant.add(Eigen::Vector3d::Zero(), claimed);
+  constant.add(Eigen::Vector3d::Constant(std::nan("")), claimed);   // ignored
+  ASSERT_TRUE(constant.whiteShare());
+  EXPECT_TRUE(constant.whiteShare()->isZero());
+  EXPECT_EQ(constant.samples(), 3u);
 }
 
 // The floor formula by hand: white errors keep their mean square, a drift is counted

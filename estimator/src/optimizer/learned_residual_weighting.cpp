@@ -28,17 +28,21 @@ Vector6d baseVariance(const RelativePoseMeasurement& measurement, const LearnedR
 
 }  // namespace
 
+Eigen::Vector3d learnedTranslationBaseVariance(const RelativePoseMeasurement& measurement,
+                                               const LearnedResidualOptions& options) {
+  return baseVariance(measurement, options).head<3>().cwiseMax(options.min_translation_variance);
+}
+
 Eigen::Vector3d learnedTranslationBiasStd(const RelativePoseMeasurement& measurement,
-                                          const LearnedResidualOptions& options) {
-  const Eigen::Vector3d base = baseVariance(measurement, options).head<3>().cwiseMax(options.min_translation_variance);
-  Eigen::Vector3d std_dev = (options.translation_bias_fraction * base).cwiseSqrt();
+                                          const LearnedResidualOptions& options, const Eigen::Vector3d& alpha) {
+  Eigen::Vector3d std_dev = alpha.cwiseProduct(learnedTranslationBaseVariance(measurement, options)).cwiseSqrt();
   if (options.translation_bias_max_std_m > 0.0) std_dev = std_dev.cwiseMin(options.translation_bias_max_std_m);
   return std_dev;
 }
 
-Vector6d whiteLearnedVariance(const Vector6d& variance, const LearnedResidualOptions& options) {
+Vector6d whiteLearnedVariance(const Vector6d& variance, const Eigen::Vector3d& alpha) {
   Vector6d white = variance;
-  white.head<3>() *= 1.0 - options.translation_bias_fraction;
+  white.head<3>() = white.head<3>().cwiseProduct(Eigen::Vector3d::Ones() - alpha);
   return white;
 }
 

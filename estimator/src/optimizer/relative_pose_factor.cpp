@@ -53,7 +53,7 @@ bool RelativePoseFactor::Evaluate(double const* const* parameters, double* resid
 }
 
 bool BiasedRelativePoseFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  const Eigen::Map<const Eigen::Vector3d> bias(parameters[2]);
+  const Eigen::Vector3d bias = bias_gain_.cwiseProduct(Eigen::Map<const Eigen::Vector3d>(parameters[2]));
   const SE3 T_i_j_corrected(T_i_j_measured_.rotation(), T_i_j_measured_.translation() - bias);
   const bool bias_jacobian = jacobians && jacobians[2];
   Matrix6d S_Jr_inv;
@@ -63,7 +63,7 @@ bool BiasedRelativePoseFactor::Evaluate(double const* const* parameters, double*
                        bias_jacobian ? &S_Jr_inv : nullptr, bias_jacobian ? &T_i_j : nullptr);
   if (bias_jacobian) {
     Eigen::Map<Eigen::Matrix<double, 6, 3, Eigen::RowMajor>> J(jacobians[2]);
-    J = S_Jr_inv.leftCols<3>() * T_i_j.rotationMatrix().transpose();
+    J = S_Jr_inv.leftCols<3>() * T_i_j.rotationMatrix().transpose() * bias_gain_.asDiagonal();
   }
   return true;
 }

@@ -75,6 +75,8 @@ std::vector<Field> fields(SlidingWindowOptions& o) {
       d("learned.translation_bias_correlation_frames", &o.learned.translation_bias_correlation_frames),
       d("learned.translation_bias_fraction", &o.learned.translation_bias_fraction),
       d("learned.translation_bias_max_std_m", &o.learned.translation_bias_max_std_m),
+      i("learned.translation_bias_whiteness_frames", &o.learned.translation_bias_whiteness_frames),
+      i("learned.translation_bias_whiteness_min_samples", &o.learned.translation_bias_whiteness_min_samples),
       d("learned.min_rotation_variance", &o.learned.min_rotation_variance),
       d("learned.image_missing_variance_scale", &o.learned.image_missing_variance_scale),
       d("learned.imu_missing_variance_scale", &o.learned.imu_missing_variance_scale),

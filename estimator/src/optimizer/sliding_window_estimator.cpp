@@ -18,6 +18,7 @@
 #include "ssf/estimator/optimizer/imu_preintegration.h"
 #include "ssf/estimator/optimizer/learned_residual_weighting.h"
 #include "ssf/estimator/optimizer/learned_rotation_consistency.h"
+#include "ssf/estimator/optimizer/learned_translation_whiteness.h"
 #include "ssf/estimator/optimizer/marginalization.h"
 #include "ssf/estimator/optimizer/pose_manifold.h"
 #include "ssf/estimator/optimizer/relative_pose_factor.h"
@@ -49,6 +50,7 @@ struct SlidingWindowEstimator::WindowFrame {
   std::array<double, 3> learned_bias{};            ///< b [m] in B(prev): the slow part of the network's error
   std::optional<Eigen::Vector3d> bias_std;         ///< stationary std of b [m] (from this pair's network σ)
   bool bias_prior = false;                         ///< the window's first b: N(0, bias_std²) (a start or a fallback)
+  Eigen::Vector3d bias_alpha = Eigen::Vector3d::Zero();   ///< α per axis: the slow share of this pair's variance
 
   SE3 T_W_B() const {
     return SE3(Eigen::Quaterniond(pose[6], pose[3], pose[4], pose[5]), Eigen::Vector3d(pose[0], pose[1], pose[2]));
@@ -71,6 +73,20 @@ struct SlidingWindowEstimator::Track {
   double inverse_depth = 0.0;   ///< [1/m] along the anchor (first) observation's bearing
   bool in_problem = false;      ///< used by the last solve
 };
+
+namespace {
+
+// Below this slow share an axis counts as white (α = 0, the state not in its factor): even
+// a small slow state hides a velocity error of σ_b / Δt (measured on a white simulated
+// network: a mean α of 0.03 still cost 1.8x RMSE). Its Gauss-Markov link keeps this share
+// so that it stays well posed.
+constexpr double kWhiteAxisShare = 0.05;
+
+Eigen::Vector3d biasGain(const Eigen::Vector3d& alpha) {
+  return (alpha.array() > 0.0).cast<double>().matrix();
+}
+
+}  // namespace
 
 namespace {
 
@@ -110,6 +126,10 @@ SlidingWindowEstimator::SlidingWindowEstimator(SlidingWindowOptions options, std
   validate(options_);
   imu_gate_chi2_ = options_.imu_gate_confidence > 0.0 ? chiSquareQuantile(options_.imu_gate_confidence, kImuErrorDim) : 0.0;
   learned_loss_ = makeLossFunction(options_.learned.loss);
+  if (usesLearnedBias() && options_.learned.translation_bias_whiteness_frames > 0) {
+    translation_whiteness_ = std::make_unique<LearnedTranslationWhiteness>(
+        options_.learned.translation_bias_whiteness_frames, options_.learned.translation_bias_whiteness_min_samples);
+  }
   if (options_.learned.rotation_consistency_frames > 0) {
     rotation_consistency_ = std::make_unique<LearnedRotationConsistency>(options_.learned.rotation_consistency_frames,
                                                                          options_.learned.rotation_consistency_min_samples);
@@ -137,7 +157,19 @@ bool SlidingWindowEstimator::usesLearnedBias() const {
 
 Eigen::Vector3d SlidingWindowEstimator::biasStd(const WindowFrame& frame) const {
   if (frame.bias_std) return *frame.bias_std;
-  return learnedTranslationBiasStd(RelativePoseMeasurement{}, options_.learned);   // the configured variance
+  return learnedTranslationBiasStd(RelativePoseMeasurement{}, options_.learned,   // the configured variance
+                                   frame.bias_alpha.cwiseMax(kWhiteAxisShare));
+}
+
+Eigen::Vector3d SlidingWindowEstimator::learnedBiasAlpha() const {
+  const double largest = options_.learned.translation_bias_fraction;
+  const std::optional<Eigen::Vector3d> white = translation_whiteness_ ? translation_whiteness_->whiteShareUpperBound() : std::nullopt;
+  if (!white) return Eigen::Vector3d::Constant(largest);
+  Eigen::Vector3d alpha = (Eigen::Vector3d::Ones() - *white).cwiseMin(largest);
+  for (int a = 0; a < 3; ++a) {
+    if (alpha[a] < kWhiteAxisShare) alpha[a] = 0.0;
+  }
+  return alpha;
 }
 
 void SlidingWindowEstimator::initializeFromState(const ImuState& state) {
@@ -246,7 +278,10 @@ void SlidingWindowEstimator::startWindow(const ImuState& state, const PendingFra
   first->bg() = state.gyro_bias;
   first->ba() = state.accel_bias;
   first->bias_prior = true;
-  if (frame.learned) first->bias_std = learnedTranslationBiasStd(*frame.learned, options_.learned);
+  first->bias_alpha = learnedBiasAlpha();
+  if (frame.learned) {
+    first->bias_std = learnedTranslationBiasStd(*frame.learned, options_.learned, first->bias_alpha.cwiseMax(kWhiteAxisShare));
+  }
 
   // The gauge prior: r = diag(1/σ) (x ⊟ x0) on the first frame's two blocks.
   const InitialStdOptions& s = options_.initial_std;
@@ -361,11 +396,28 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
     next->ba() = prev.ba();
   }
   if (usesLearnedBias()) {
+    const bool usable = frame.learned && frame.learned->t_prev_ns == prev.t_cam_ns &&
+                        frame.learned->T_prev_curr.translation().allFinite() && frame.learned->variance.allFinite();
+    if (translation_whiteness_) {
+      // The network's error against the IMU prediction, where both measured the pair alone.
+      std::optional<PairTranslationError> current;
+      if (usable && !next->imu_gap && !frame.learned->imu_missing && !frame.learned->image_missing) {
+        const Eigen::Vector3d t_imu = (prev.T_W_B().inverse() * next->T_W_B()).translation();
+        current = PairTranslationError{next->id, frame.learned->T_prev_curr.translation() - t_imu,
+                                       learnedTranslationBaseVariance(*frame.learned, options_.learned)};
+        if (last_translation_error_ && last_translation_error_->frame_id == prev.id) {
+          translation_whiteness_->add(current->error - last_translation_error_->error,
+                                      current->variance + last_translation_error_->variance);
+        }
+      }
+      last_translation_error_ = current;
+    }
+    next->bias_alpha = learnedBiasAlpha();
     const double phi = std::exp(-1.0 / options_.learned.translation_bias_correlation_frames);
     Eigen::Map<Eigen::Vector3d>(next->learned_bias.data()) = phi * Eigen::Map<const Eigen::Vector3d>(prev.learned_bias.data());
     next->bias_std = prev.bias_std;
-    if (frame.learned && frame.learned->variance.allFinite()) {
-      next->bias_std = learnedTranslationBiasStd(*frame.learned, options_.learned);
+    if (usable) {
+      next->bias_std = learnedTranslationBiasStd(*frame.learned, options_.learned, next->bias_alpha.cwiseMax(kWhiteAxisShare));
     }
     if (!prev.bias_std) prev.bias_std = next->bias_std;
   }
@@ -485,7 +537,8 @@ bool SlidingWindowEstimator::learnedConsistentWithImu(const WindowFrame& prev, c
   SE3 measured = frame.learned->T_prev_curr;
   if (usesLearnedBias()) {
     // The slow error the window expects on this pair (φ b of the previous frame).
-    measured = SE3(measured.rotation(), measured.translation() - Eigen::Map<const Eigen::Vector3d>(frame.learned_bias.data()));
+    measured = SE3(measured.rotation(), measured.translation() - biasGain(frame.bias_alpha).cwiseProduct(
+                                                                     Eigen::Map<const Eigen::Vector3d>(frame.learned_bias.data())));
   }
   const Vector6d error = (measured.inverse() * T_i_j_predicted).log();
   const auto& cov = frame.preintegration->covariance();
@@ -568,7 +621,10 @@ SlidingWindowEstimator::SolveResult SlidingWindowEstimator::solve(
       if (usesLearnedBias()) {
         owned_costs.push_back(std::make_unique<BiasedRelativePoseFactor>(
             frame.learned->T_prev_curr,
-            RelativePoseFactor::sqrtInformationFromVariance(whiteLearnedVariance(variance, options_.learned))));
+            RelativePoseFactor::sqrtInformationFromVariance(whiteLearnedVariance(variance, frame.bias_alpha)),
+            biasGain(frame.bias_alpha)));
+        stats_.bias_alpha_sum += frame.bias_alpha.mean();
+        ++stats_.biased_factors;
         add(owned_costs.back().get(), learned_loss_.get(), {prev.pose.data(), frame.pose.data(), frame.learned_bias.data()});
       } else {
         owned_costs.push_back(std::make_unique<RelativePoseFactor>(frame.learned->T_prev_curr,
@@ -985,6 +1041,9 @@ EstimatorDiagnostics SlidingWindowEstimator::diagnostics() const {
   d.counters["failures"] = static_cast<double>(diagnostics_.failures.size());
   d.counters["learned_rotation_floored"] = static_cast<double>(stats_.rotation_floored);
   d.counters["learned_rejected"] = static_cast<double>(stats_.learned_rejected);
+  if (stats_.biased_factors > 0) {
+    d.counters["learned_translation_slow_share"] = stats_.bias_alpha_sum / static_cast<double>(stats_.biased_factors);
+  }
   if (stats_.learned_factors > 0) {
     d.counters["learned_rotation_mean_inflation"] =
         std::exp(stats_.rotation_inflation_log / static_cast<double>(stats_.learned_factors));

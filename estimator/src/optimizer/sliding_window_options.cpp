@@ -36,6 +36,10 @@ std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
   if (!(l.translation_bias_fraction > 0.0 && l.translation_bias_fraction < 1.0)) {
     return fail("learned.translation_bias_fraction", "must be in (0, 1)");
   }
+  if (l.translation_bias_whiteness_frames < 0) return fail("learned.translation_bias_whiteness_frames", "must be >= 0");
+  if (l.translation_bias_whiteness_min_samples < 1) {
+    return fail("learned.translation_bias_whiteness_min_samples", "must be >= 1");
+  }
   if (!(l.translation_bias_max_std_m >= 0.0)) return fail("learned.translation_bias_max_std_m", "must be >= 0");
   if (l.translation_bias_correlation_frames > 0.0 && l.translation_correlation_frames != 1.0) {
     return fail("learned.translation_correlation_frames",

@@ -18,14 +18,19 @@ enum class PairImu { kMeasured, kNotMeasured };
 Vector6d effectiveLearnedVariance(const RelativePoseMeasurement& measurement, const LearnedResidualOptions& options,
                                   PairImu imu);
 
+/// The translation variance the bias state splits: max(base, floor) per axis [m²], before
+/// correlation_frames and the missing-input scales.
+Eigen::Vector3d learnedTranslationBaseVariance(const RelativePoseMeasurement& measurement,
+                                               const LearnedResidualOptions& options);
+
 /// With the translation-bias state (translation_bias_correlation_frames > 0): the
-/// stationary std of the slow error b, sqrt(α · max(base, floor)) per axis [m], at most
-/// translation_bias_max_std_m when that is > 0.
+/// stationary std of the slow error b, sqrt(α · base) per axis [m] (α per axis, the slow
+/// share), at most translation_bias_max_std_m when that is > 0.
 Eigen::Vector3d learnedTranslationBiasStd(const RelativePoseMeasurement& measurement,
-                                          const LearnedResidualOptions& options);
+                                          const LearnedResidualOptions& options, const Eigen::Vector3d& alpha);
 
 /// The variance the biased factor is whitened with: `variance` (effectiveLearnedVariance,
 /// plus any rotation floors) with its translation entries times (1 − α).
-Vector6d whiteLearnedVariance(const Vector6d& variance, const LearnedResidualOptions& options);
+Vector6d whiteLearnedVariance(const Vector6d& variance, const Eigen::Vector3d& alpha);
 
 }  // namespace ssf::optimizer

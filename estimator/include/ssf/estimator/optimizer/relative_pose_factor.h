@@ -11,9 +11,10 @@
 //
 // BiasedRelativePoseFactor adds the network's slowly varying translation error b as a
 // state (a 3-vector block, [m] in B(i); gauss_markov_factor.h links consecutive ones): the
-// measured translation is t_net − b, so ΔT_b = (R_net, t_net − b) and
-//   r = S · Log(ΔT_b⁻¹ · T_i⁻¹ · T_j),   ∂r/∂b = S Jr⁻¹(r) · [R_ijᵀ; 0]
-// (b moves E's translation by R_netᵀ δb = E's right perturbation ρ = R_Eᵀ R_netᵀ δb = R_ijᵀ δb).
+// measured translation is t_net − G b (G = diag(gain), 1 on the axes the state models, 0
+// on axes measured white), so ΔT_b = (R_net, t_net − G b) and
+//   r = S · Log(ΔT_b⁻¹ · T_i⁻¹ · T_j),   ∂r/∂b = S Jr⁻¹(r) · [R_ijᵀ G; 0]
+// (b moves E's translation by R_netᵀ G δb = E's right perturbation ρ = R_Eᵀ R_netᵀ G δb = R_ijᵀ G δb).
 #include <ceres/sized_cost_function.h>
 
 #include "ssf/estimator/optimizer/pose_manifold.h"
@@ -40,14 +41,16 @@ class RelativePoseFactor final : public ceres::SizedCostFunction<6, kPoseSize, k
 
 class BiasedRelativePoseFactor final : public ceres::SizedCostFunction<6, kPoseSize, kPoseSize, 3> {
  public:
-  BiasedRelativePoseFactor(const SE3& T_i_j_measured, const Matrix6d& sqrt_information)
-      : T_i_j_measured_(T_i_j_measured), sqrt_information_(sqrt_information) {}
+  BiasedRelativePoseFactor(const SE3& T_i_j_measured, const Matrix6d& sqrt_information,
+                           const Eigen::Vector3d& bias_gain = Eigen::Vector3d::Ones())
+      : T_i_j_measured_(T_i_j_measured), sqrt_information_(sqrt_information), bias_gain_(bias_gain) {}
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   SE3 T_i_j_measured_;   ///< ΔT, before the bias is taken off its translation
   Matrix6d sqrt_information_;
+  Eigen::Vector3d bias_gain_;   ///< G's diagonal
 };
 
 /// The residual and pose Jacobians both factors share: r = S · Log(T_j_i_measured · T_i⁻¹ T_j).

@@ -69,6 +69,7 @@ namespace ssf::optimizer {
 class ImuPreintegration;
 class ImuFactor;
 class LearnedRotationConsistency;
+class LearnedTranslationWhiteness;
 class MarginalizationPrior;
 class PoseManifold;
 
@@ -119,6 +120,9 @@ class SlidingWindowEstimator final : public Estimator {
   bool usesLearnedBias() const;
   /// The stationary std of a frame's learned translation bias (its network σ, else the configured one).
   Eigen::Vector3d biasStd(const WindowFrame& frame) const;
+  /// α per axis for a new frame: from the whiteness check when it has enough pairs, else
+  /// translation_bias_fraction.
+  Eigen::Vector3d learnedBiasAlpha() const;
   bool imuCovers(TimestampNs t_imu_ns) const;
   void processPending();
   void processFrame(const PendingFrame& frame);
@@ -178,6 +182,13 @@ class SlidingWindowEstimator final : public Estimator {
   int starved_frames_ = 0;                           ///< current run of visually starved frames
   std::vector<RelativePoseMeasurement> learned_log_;
   std::unique_ptr<LearnedRotationConsistency> rotation_consistency_;   ///< null when disabled
+  std::unique_ptr<LearnedTranslationWhiteness> translation_whiteness_;   ///< null when disabled
+  struct PairTranslationError {
+    std::uint64_t frame_id = 0;   ///< the pair's later frame
+    Eigen::Vector3d error;        ///< t_net − t_imu [m]
+    Eigen::Vector3d variance;     ///< the network's base translation variance [m²]
+  };
+  std::optional<PairTranslationError> last_translation_error_;   ///< of the previous pair, if it was usable
   int consecutive_learned_rejections_ = 0;
   std::deque<bool> recent_learned_failures_;   ///< outlier-test outcomes of recent frames (true = failed)
 
@@ -192,6 +203,8 @@ class SlidingWindowEstimator final : public Estimator {
     std::size_t learned_rejected = 0;      ///< learned measurements left out as gross outliers
     double rotation_inflation_log = 0.0;   ///< Σ log(σ²_used / σ²_predicted), mean over axes
     std::size_t gyro_measured_rotations = 0;   ///< learned factors whose rotation the gyro floor weakened
+    std::size_t biased_factors = 0;            ///< learned factors with the translation-bias state
+    double bias_alpha_sum = 0.0;               ///< Σ of their α (mean over axes)
 
     double frontend_ms = 0.0, learned_ms = 0.0, solve_ms = 0.0, marginalization_ms = 0.0;
     std::size_t frontend_calls = 0, learned_calls = 0;

@@ -74,13 +74,13 @@ struct LearnedResidualOptions {
   /// gives the white variance that carries about the information the correlated run does.
   /// Pairs the IMU did not measure (bridged holes, gated windows) keep c = 1: there the
   /// network is the measurement (with c everywhere the hand-held under `all` lost 3x).
-  /// Default 1 (white), not yet the measured correlation: c = 100
-  /// (config/estimators/sliding_window_correlated.yaml) wins 46 of 48 held-out cells with no
-  /// Fail where c = 1 wins 40 with 6 Fail (config/experiments/hybrid_heldout.yaml), but it
-  /// loses the hand-held under `all` 3x and breaks the unit tests whose simulated network
-  /// is white (SlidingWindowLearnedRobustness: 13 m RMSE instead of < 0.6 m): after shifted
-  /// or missing IMU windows the network's translation is what re-anchors the velocity. The
-  /// model that serves both is a network-error state in the window (issue 9's note).
+  /// Default 1: the translation-bias state below models the correlation instead. c = 100
+  /// (config/estimators/sliding_window_correlated.yaml, with the bias state off) wins 46 of
+  /// 48 held-out cells with no Fail where white weighting wins 40 with 6 Fail
+  /// (config/experiments/hybrid_heldout.yaml), but it loses the hand-held under `all` 3x and
+  /// breaks the unit tests whose simulated network is white (SlidingWindowLearnedRobustness:
+  /// 13 m RMSE instead of < 0.6 m): after shifted or missing IMU windows the network's
+  /// translation is what re-anchors the velocity, and c weakens it everywhere.
   double translation_correlation_frames = 1.0;
   /// The network's translation error as a window state (colored-noise augmentation,
   /// gauss_markov_factor.h): each frame carries b_k [m, 3], the slowly varying part of its
@@ -93,13 +93,30 @@ struct LearnedResidualOptions {
   /// the network's drift; after a shifted or missing IMU window, b is still known from the
   /// frames before, so the network re-anchors the velocity with its white precision. The
   /// window's first b gets a prior N(0, α σ²). 0 disables [frames]; needs c = 1.
-  double translation_bias_correlation_frames = 0.0;
-  double translation_bias_fraction = 0.9;          ///< α [-] in (0, 1)
+  /// Default on (30 frames, α 0.9, std cap 3 cm), chosen on replays of worlds 9001-9003 and
+  /// 9011-9014: where c = 1 lost the MAV cells and c = 100 the hand-held under `all`, this
+  /// beats the networks on per-frame translation and rotation in all 84 comparisons on the
+  /// held-out worlds 61-63 and 71-74 (config/experiments/hybrid_bias.yaml), no Fail.
+  double translation_bias_correlation_frames = 30.0;
+  double translation_bias_fraction = 0.9;          ///< α [-] in (0, 1); with the whiteness check, its largest value
+  /// α measured online (learned_translation_whiteness.h): over the last this many pairs with
+  /// a complete IMU window, the difference of consecutive network-vs-IMU translation errors
+  /// (free of the state's slowly varying velocity error) gives the white share of the
+  /// claimed variance per axis, and α = min(1 − white share, translation_bias_fraction), the
+  /// share taken at its upper 2σ bound (LearnedTranslationWhiteness::whiteShareUpperBound);
+  /// an axis with α < 0.05 is white (α = 0: the state leaves its factor).
+  /// Why: a network whose errors are white gets α ≈ 0 and the white weighting it needs (the
+  /// fixed α = 0.9 cost 1.8x RMSE on a white simulated network and missed an accelerometer
+  /// fault the network exposes); the shipped networks, whose errors are nearly constant
+  /// from pair to pair, keep α near its largest value. Before min_samples pairs, α is its
+  /// largest value. 0 disables (α fixed) [pairs].
+  int translation_bias_whiteness_frames = 40;
+  int translation_bias_whiteness_min_samples = 5;  ///< [-] >= 1
   /// Cap on the stationary std of b per axis [m]; 0: none. Why: the networks' claimed
   /// translation σ is wide along the direction of motion (shipped soft network, median σ_x
   /// 0.30 m on the car, 0.09 m hand-held, against per-pair errors of 0.06-0.08 m), and a
   /// b allowed that large absorbs a velocity error the IMU cannot see.
-  double translation_bias_max_std_m = 0.0;
+  double translation_bias_max_std_m = 0.03;
   double min_rotation_variance = 1e-8;            ///< floor on any rotation variance [rad^2]
   double image_missing_variance_scale = 100.0;    ///< s_image [-] (>= 1)
   double imu_missing_variance_scale = 4.0;        ///< s_imu [-] (>= 1)
