@@ -93,10 +93,12 @@ struct LearnedResidualOptions {
   /// the network's drift; after a shifted or missing IMU window, b is still known from the
   /// frames before, so the network re-anchors the velocity with its white precision. The
   /// window's first b gets a prior N(0, α σ²). 0 disables [frames]; needs c = 1.
-  /// Default on (30 frames, α 0.9, std cap 3 cm), chosen on replays of worlds 9001-9003 and
-  /// 9011-9014: where c = 1 lost the MAV cells and c = 100 the hand-held under `all`, this
-  /// beats the networks on per-frame translation and rotation in all 84 comparisons on the
-  /// held-out worlds 61-63 and 71-74 (config/experiments/hybrid_bias.yaml), no Fail.
+  /// Default on (30 frames, largest α 0.9 with the whiteness check below, std cap 3 cm),
+  /// chosen on replays of worlds 9001-9003 and 9011-9014: where c = 1 lost the MAV cells and
+  /// c = 100 the hand-held under `all`, hybrid-soft / -hard with it beat the networks on
+  /// per-frame translation and rotation in all 84 comparisons on the held-out worlds 61-63
+  /// and 71-74 (config/experiments/hybrid_bias.yaml), 0 of 245 runs Fail. The check measures
+  /// the shipped networks' slow share at 0.9 (car, MAV) and 0.79 (hand-held).
   double translation_bias_correlation_frames = 30.0;
   double translation_bias_fraction = 0.9;          ///< α [-] in (0, 1); with the whiteness check, its largest value
   /// α measured online (learned_translation_whiteness.h): over the last this many pairs with
