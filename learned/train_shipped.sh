@@ -37,7 +37,7 @@
 #      learned/pretrain_encoder.sh), ENCODER_VARIANTS (variants starting from it,
 #      default "vo"; empty = all from scratch), DATA_ONLY=1 (render
 #      and stop), SHARED_DATA (default $SSF_SHARED_DATA or ../shared/data beside the
-#      repository).
+#      repository), NETWORK_CONFIG (default config/network/default.yaml; e.g. paper.yaml).
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
@@ -143,7 +143,7 @@ for variant in ${VARIANTS:-vo direct soft hard}; do
   # measurable from it (learned/README.md), so they train from scratch.
   encoder=()
   case " ${ENCODER_VARIANTS-vo} " in *" $variant "*) encoder=(--encoder "$encoder_file") ;; esac
-  "$ssf" train --config "$here/config/network/default.yaml" --variant "$variant" --seed 1 "${epochs_arg[@]}" "${resume[@]}" "${encoder[@]}" \
+  "$ssf" train --config "${NETWORK_CONFIG:-$here/config/network/default.yaml}" --variant "$variant" --seed 1 "${epochs_arg[@]}" "${resume[@]}" "${encoder[@]}" \
     --data "${train[@]}" --val "${val[@]}" --out "$work/$variant.pt" 2>"$logs/train_$variant.progress" \
     | tee -a "$logs/train_$variant.log"
   echo "$variant: $(( $(date +%s) - start )) s" | tee -a "$logs/times.txt"
