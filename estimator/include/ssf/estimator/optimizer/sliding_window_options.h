@@ -117,7 +117,13 @@ struct LearnedResidualOptions {
   /// Cap on the stationary std of b per axis [m]; 0: none. Why: the networks' claimed
   /// translation σ is wide along the direction of motion (shipped soft network, median σ_x
   /// 0.30 m on the car, 0.09 m hand-held, against per-pair errors of 0.06-0.08 m), and a
-  /// b allowed that large absorbs a velocity error the IMU cannot see.
+  /// b allowed that large absorbs a velocity error the IMU cannot see: without the cap the
+  /// hand-held under `all` loses to the networks (worlds 9001-9003: hybrid-soft 0.075 m
+  /// against 0.059 m, hybrid-hard 0.105 against 0.087). The cap costs the car, whose errors
+  /// are larger than 3 cm: there the excess goes into the tightly weighted white part
+  /// (world 61 clean: 0.120 m with the cap, 0.014 m without, 0.033 m with the white
+  /// weighting of translation_bias_correlation_frames 0). A per-profile cap, or one
+  /// measured online, is the next step.
   double translation_bias_max_std_m = 0.03;
   double min_rotation_variance = 1e-8;            ///< floor on any rotation variance [rad^2]
   double image_missing_variance_scale = 100.0;    ///< s_image [-] (>= 1)
