@@ -140,14 +140,20 @@ TEST(LearnedResidualWeighting, VarianceScalesAndFusionGate) {
   EXPECT_DOUBLE_EQ(v(5), options.min_rotation_variance);
 }
 
+/// A measurement whose network predicted this variance.
+RelativePoseMeasurement predictedMeasurement(const Vector6d& variance) {
+  RelativePoseMeasurement m;
+  m.variance = variance;
+  m.has_predicted_variance = true;
+  return m;
+}
+
 // translation_correlation_frames scales the translation entries only, before the floor and
 // the missing-input scales, and only where the IMU measured the pair.
 TEST(LearnedResidualWeighting, CorrelationFramesInflateTranslationOnly) {
   LearnedResidualOptions options;
   options.translation_correlation_frames = 25.0;
-  RelativePoseMeasurement m;
-  m.variance << 4e-4, 1e-4, 2e-7, 1e-6, 2e-6, 3e-6;
-  m.has_predicted_variance = true;
+  RelativePoseMeasurement m = predictedMeasurement((Vector6d() << 4e-4, 1e-4, 2e-7, 1e-6, 2e-6, 3e-6).finished());
   Vector6d expected;
   expected << 1e-2, 2.5e-3, 5e-6, 1e-6, 2e-6, 3e-6;
   EXPECT_TRUE(effectiveLearnedVariance(m, options, PairImu::kMeasured).isApprox(expected, 1e-12));
@@ -169,9 +175,7 @@ TEST(LearnedResidualWeighting, CorrelationFramesInflateTranslationOnly) {
 TEST(LearnedResidualWeighting, TranslationBiasSplitsTheVariance) {
   LearnedResidualOptions options;
   options.translation_bias_correlation_frames = 30.0;
-  RelativePoseMeasurement m;
-  m.variance << 4e-4, 1e-4, 2e-7, 1e-6, 2e-6, 3e-6;
-  m.has_predicted_variance = true;
+  RelativePoseMeasurement m = predictedMeasurement((Vector6d() << 4e-4, 1e-4, 2e-7, 1e-6, 2e-6, 3e-6).finished());
   m.image_missing = true;   // scales the white part only
   const Eigen::Vector3d alpha = Eigen::Vector3d::Constant(0.75);
   options.translation_bias_max_std_m = 0.0;

@@ -86,10 +86,6 @@ Eigen::Vector3d biasGain(const Eigen::Vector3d& alpha) {
   return (alpha.array() > 0.0).cast<double>().matrix();
 }
 
-}  // namespace
-
-namespace {
-
 double elapsedMs(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -157,8 +153,13 @@ bool SlidingWindowEstimator::usesLearnedBias() const {
 
 Eigen::Vector3d SlidingWindowEstimator::biasStd(const WindowFrame& frame) const {
   if (frame.bias_std) return *frame.bias_std;
-  return learnedTranslationBiasStd(RelativePoseMeasurement{}, options_.learned,   // the configured variance
-                                   frame.bias_alpha.cwiseMax(kWhiteAxisShare));
+  return stationaryBiasStd(RelativePoseMeasurement{}, frame.bias_alpha);   // the configured variance
+}
+
+Eigen::Vector3d SlidingWindowEstimator::stationaryBiasStd(const RelativePoseMeasurement& measurement,
+                                                          const Eigen::Vector3d& alpha) const {
+  // White axes (α = 0) keep the smallest share in their Gauss-Markov link.
+  return learnedTranslationBiasStd(measurement, options_.learned, alpha.cwiseMax(kWhiteAxisShare));
 }
 
 Eigen::Vector3d SlidingWindowEstimator::learnedBiasAlpha() const {
@@ -279,9 +280,7 @@ void SlidingWindowEstimator::startWindow(const ImuState& state, const PendingFra
   first->ba() = state.accel_bias;
   first->bias_prior = true;
   first->bias_alpha = learnedBiasAlpha();
-  if (frame.learned) {
-    first->bias_std = learnedTranslationBiasStd(*frame.learned, options_.learned, first->bias_alpha.cwiseMax(kWhiteAxisShare));
-  }
+  if (frame.learned) first->bias_std = stationaryBiasStd(*frame.learned, first->bias_alpha);
 
   // The gauge prior: r = diag(1/σ) (x ⊟ x0) on the first frame's two blocks.
   const InitialStdOptions& s = options_.initial_std;
@@ -395,9 +394,12 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
     next->bg() = prev.bg();
     next->ba() = prev.ba();
   }
+  // The frame's learned measurement belongs to this pair and is finite.
+  const bool learned_valid = frame.learned && frame.learned->t_prev_ns == prev.t_cam_ns &&
+                             frame.learned->T_prev_curr.translation().allFinite() &&
+                             frame.learned->T_prev_curr.rotation().coeffs().allFinite();
   if (usesLearnedBias()) {
-    const bool usable = frame.learned && frame.learned->t_prev_ns == prev.t_cam_ns &&
-                        frame.learned->T_prev_curr.translation().allFinite() && frame.learned->variance.allFinite();
+    const bool usable = learned_valid && frame.learned->variance.allFinite();
     if (translation_whiteness_) {
       // The network's error against the IMU prediction, where both measured the pair alone.
       std::optional<PairTranslationError> current;
@@ -416,14 +418,11 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
     const double phi = std::exp(-1.0 / options_.learned.translation_bias_correlation_frames);
     Eigen::Map<Eigen::Vector3d>(next->learned_bias.data()) = phi * Eigen::Map<const Eigen::Vector3d>(prev.learned_bias.data());
     next->bias_std = prev.bias_std;
-    if (usable) {
-      next->bias_std = learnedTranslationBiasStd(*frame.learned, options_.learned, next->bias_alpha.cwiseMax(kWhiteAxisShare));
-    }
+    if (usable) next->bias_std = stationaryBiasStd(*frame.learned, next->bias_alpha);
     if (!prev.bias_std) prev.bias_std = next->bias_std;
   }
   next->preintegration = std::move(preintegration);
-  if (frame.learned && frame.learned->t_prev_ns == prev.t_cam_ns && frame.learned->T_prev_curr.translation().allFinite() &&
-      frame.learned->T_prev_curr.rotation().coeffs().allFinite()) {
+  if (learned_valid) {
     next->learned = frame.learned;
     if (rotation_consistency_) {
       // Only a complete IMU window measures the network's error; the floor applies to every pair.

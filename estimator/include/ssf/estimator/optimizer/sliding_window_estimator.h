@@ -120,6 +120,8 @@ class SlidingWindowEstimator final : public Estimator {
   bool usesLearnedBias() const;
   /// The stationary std of a frame's learned translation bias (its network σ, else the configured one).
   Eigen::Vector3d biasStd(const WindowFrame& frame) const;
+  /// The stationary std of b for a measurement at slow share α (learnedTranslationBiasStd).
+  Eigen::Vector3d stationaryBiasStd(const RelativePoseMeasurement& measurement, const Eigen::Vector3d& alpha) const;
   /// α per axis for a new frame: from the whiteness check when it has enough pairs, else
   /// translation_bias_fraction.
   Eigen::Vector3d learnedBiasAlpha() const;
