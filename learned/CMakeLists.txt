@@ -7,6 +7,7 @@ if(SSF_WITH_TORCH)
       src/network_config.cpp
       src/preprocessing.cpp
       src/training_data.cpp
+      src/mirror_augmentation.cpp
       src/network.cpp
       src/archive_format.cpp
       src/checkpoint.cpp

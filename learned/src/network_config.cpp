@@ -99,6 +99,7 @@ std::vector<Field> fieldsOf(LearnedConfig& c, std::string* variant_text) {
   { Field x; x.section = "training"; x.key = "seed"; x.u64 = &t.seed; f.push_back(x); }
   text("training", "augmentation", &t.augmentation, {"none", "vision", "all"});
   real("training", "augment_probability", &t.augment_probability, 0.0, 1.0);
+  real("training", "mirror_probability", &t.mirror_probability, 0.0, 1.0);
   integer("training", "threads", &t.threads, 1, 1024);
   integer("training", "max_frames_per_sequence", &t.max_frames_per_sequence, 0, 1 << 30);
   return f;

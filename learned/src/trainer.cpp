@@ -30,6 +30,7 @@ struct Draw {
   std::size_t sequence = 0;
   std::size_t start = 0;
   bool degraded = false;
+  bool mirrored = false;
 };
 
 struct BatchTensors {
@@ -167,7 +168,7 @@ Accumulator validate(SelectiveFusionNet& net, const std::vector<std::unique_ptr<
       Batch batch;
       batch.length = training.sequence_length;
       for (std::size_t j = i; j < std::min(starts.size(), i + training.batch_size); ++j) {
-        sequences[s]->appendSubsequence(starts[j], training.sequence_length, view.get(), batch);
+        sequences[s]->appendSubsequence(starts[j], training.sequence_length, view.get(), false, batch);
         ++batch.batch;
       }
       const BatchTensors t = toTensors(batch, config.network, device);
@@ -295,6 +296,11 @@ TrainResult trainNetwork(const TrainRequest& request) {
     for (std::size_t s = 0; s < train_set.size(); ++s) {
       for (std::size_t k0 : starts[s]) draws.push_back({s, k0, degrade(rng)});
     }
+    // Drawn only when asked for, so runs without mirroring draw what they did before it existed.
+    if (training.mirror_probability > 0.0) {
+      std::bernoulli_distribution mirror(training.mirror_probability);
+      for (Draw& d : draws) d.mirrored = mirror(rng);
+    }
     std::shuffle(draws.begin(), draws.end(), rng);
 
     net->train();
@@ -305,7 +311,7 @@ TrainResult trainNetwork(const TrainRequest& request) {
       for (std::size_t j = i; j < std::min(draws.size(), i + training.batch_size); ++j) {
         const Draw& d = draws[j];
         train_set[d.sequence]->appendSubsequence(d.start, training.sequence_length,
-                                                 d.degraded ? views[d.sequence].get() : nullptr, batch);
+                                                 d.degraded ? views[d.sequence].get() : nullptr, d.mirrored, batch);
         ++batch.batch;
       }
       const BatchTensors t = toTensors(batch, config.network, device);

@@ -43,6 +43,7 @@ TrainingSequence::TrainingSequence(const std::filesystem::path& path, const Netw
   CameraStream& camera = sequence_.cameras.front();
   if (max_frames > 0 && camera.frames.size() > static_cast<std::size_t>(max_frames)) camera.frames.resize(max_frames);
   const TimestampNs td = camera.calibration.time_offset_ns;
+  mirror_ = MirrorAugmentation(camera.calibration.T_B_C, sequence_.imu_calibration.T_B_I);
   images_.reserve(camera.frames.size());
   for (std::size_t k = 0; k < camera.frames.size(); ++k) {
     const cv::Mat raw = camera.loadImage(k, network.visual.color);
@@ -110,14 +111,22 @@ std::vector<float> TrainingSequence::imuWindow(std::size_t k, const DegradedSequ
   return resampleImuWindow(window, t_imu_ns_[k - 1], t_imu_ns_[k], network_.inertial.window_samples);
 }
 
-void TrainingSequence::appendSubsequence(std::size_t k0, int length, const DegradedSequence* view,
+void TrainingSequence::appendSubsequence(std::size_t k0, int length, const DegradedSequence* view, bool mirror,
                                          Batch& batch) const {
+  // A new buffer when flipping: flipping into a header of the cached image would flip the cache.
+  auto frameAt = [&](std::size_t k, bool* missing) {
+    cv::Mat image = imageAt(k, view, missing);
+    if (!mirror) return image;
+    cv::Mat flipped;
+    cv::flip(image, flipped, 1);
+    return flipped;
+  };
   bool previous_missing = false;
-  cv::Mat previous = imageAt(k0, view, &previous_missing);
+  cv::Mat previous = frameAt(k0, &previous_missing);
   for (int i = 1; i <= length; ++i) {
     const std::size_t k = k0 + static_cast<std::size_t>(i);
     bool current_missing = false;
-    cv::Mat current = imageAt(k, view, &current_missing);
+    cv::Mat current = frameAt(k, &current_missing);
     // Channel-planar: all channels of the previous frame, then of the current one.
     for (const cv::Mat* frame : {&previous, &current}) {
       std::vector<cv::Mat> planes;
@@ -128,9 +137,10 @@ void TrainingSequence::appendSubsequence(std::size_t k0, int length, const Degra
       }
     }
     bool imu_missing = false;
-    const std::vector<float> imu = imuWindow(k, view, &imu_missing);
+    std::vector<float> imu = imuWindow(k, view, &imu_missing);
+    if (mirror) mirror_.mirrorImuWindow(imu, kImuChannels);
     batch.imu.insert(batch.imu.end(), imu.begin(), imu.end());
-    const std::array<float, 6>& target = *targets_[k];
+    const std::array<float, 6> target = mirror ? mirror_.mirrorTarget(*targets_[k]) : *targets_[k];
     batch.targets.insert(batch.targets.end(), target.begin(), target.end());
     batch.image_missing.push_back(previous_missing || current_missing);
     batch.imu_missing.push_back(imu_missing);

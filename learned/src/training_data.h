@@ -18,6 +18,7 @@
 #include "ssf/datasets/sequence.h"
 #include "ssf/degradations/degraded_sequence.h"
 #include "ssf/learned/network_config.h"
+#include "mirror_augmentation.h"
 
 namespace ssf::learned {
 
@@ -59,8 +60,9 @@ class TrainingSequence {
   std::unique_ptr<DegradedSequence> degradedView(const DegradationConfig& config) const;
 
   /// Appends pairs k0+1 .. k0+length (pair k = frames k-1, k) to `batch`, degraded
-  /// through `view` when given.
-  void appendSubsequence(std::size_t k0, int length, const DegradedSequence* view, Batch& batch) const;
+  /// through `view` when given, left-right mirrored (mirror_augmentation.h) when `mirror`.
+  void appendSubsequence(std::size_t k0, int length, const DegradedSequence* view, bool mirror,
+                         Batch& batch) const;
 
   /// Resampled IMU windows and targets of every valid pair, for the statistics.
   void accumulateStatistics(std::vector<double>& imu_sum, std::vector<double>& imu_sq, double& imu_n,
@@ -78,6 +80,7 @@ class TrainingSequence {
   std::vector<std::optional<std::array<float, 6>>> targets_;  ///< pair k -> target (k = 0: none)
   int source_width_ = 0;
   int source_height_ = 0;
+  MirrorAugmentation mirror_;             ///< from cam0's extrinsic
 };
 
 /// Statistics over every valid pair of `sequences` (clean); std floored so a constant

@@ -111,7 +111,7 @@ TEST(TrainingData, TargetsAreGroundTruthRelativePosesInThePreviousBodyFrame) {
   ASSERT_EQ(sequence.frameCount(), raw.cameras[0].frames.size());
   Batch batch;
   batch.length = 3;
-  sequence.appendSubsequence(5, 3, nullptr, batch);
+  sequence.appendSubsequence(5, 3, nullptr, false, batch);
   batch.batch = 1;
   ASSERT_EQ(batch.images.size(), 3u * 2 * 64 * 128);
   ASSERT_EQ(batch.imu.size(), 3u * 5 * kImuChannels);
@@ -150,7 +150,7 @@ TEST(TrainingData, DegradedViewFlagsMissingInputsWithZeros) {
   const auto view = sequence.degradedView(config);
   Batch batch;
   batch.length = 2;
-  sequence.appendSubsequence(3, 2, view.get(), batch);
+  sequence.appendSubsequence(3, 2, view.get(), false, batch);
   EXPECT_TRUE(batch.image_missing[0] && batch.imu_missing[0]);
   EXPECT_TRUE(std::all_of(batch.images.begin(), batch.images.end(), [](std::uint8_t v) { return v == 0; }));
   for (std::size_t i = 0; i < batch.imu.size(); ++i) {

@@ -138,7 +138,7 @@ TEST_F(LearnedNetwork, OverfittingATinySequenceLowersTheLossTenfold) {
   Batch batch;
   batch.length = 4;
   for (std::size_t k0 : {10u, 25u}) {
-    sequences[0]->appendSubsequence(k0, 4, nullptr, batch);
+    sequences[0]->appendSubsequence(k0, 4, nullptr, false, batch);
     ++batch.batch;
   }
   const torch::Tensor images =
@@ -274,7 +274,7 @@ TEST_F(LearnedNetwork, StreamingFrontendMatchesTheBatchForwardAndFlagsMissingInp
   Batch batch;
   batch.length = pairs;
   batch.batch = 1;
-  sequences[0]->appendSubsequence(0, pairs, nullptr, batch);
+  sequences[0]->appendSubsequence(0, pairs, nullptr, false, batch);
   const auto& n = config.network;
   const torch::Tensor images =
       torch::from_blob(batch.images.data(), {1, pairs, 2, n.visual.image_height, n.visual.image_width}, torch::kUInt8)

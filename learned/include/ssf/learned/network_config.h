@@ -95,6 +95,9 @@ struct TrainingConfig {
   std::uint64_t seed = 1;              ///< torch::manual_seed, shuffling, augmentation
   std::string augmentation = "all";    ///< degradation preset: none | vision | all
   double augment_probability = 0.5;    ///< chance a subsequence is drawn from a degraded view [0, 1]
+  /// Chance a subsequence is drawn left-right mirrored (flipped images, mirrored target
+  /// and IMU; learned/src/mirror_augmentation.h) [0, 1]; 0 = never.
+  double mirror_probability = 0.0;
   int threads = 2;                     ///< torch intra-op threads
   int max_frames_per_sequence = 0;     ///< 0 = all frames; else the first N frames of each sequence
 };
