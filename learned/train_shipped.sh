@@ -21,7 +21,8 @@
 # (two at a time, THREADS=1) measured on the 2 shared cores under heavy load from other jobs.
 # One model per variant, shared by all profiles (the IMU window is resampled to a fixed
 # count and carries its length, so 10 Hz / 100 Hz and 20 Hz / 200 Hz fit).
-# Network and training settings: config/network/default.yaml; seeds fixed (--seed 1).
+# Network and training settings: config/network/<variant>.yaml where it exists (vo.yaml:
+# rotation weight 4 and mirrored samples), else config/network/default.yaml; seeds fixed (--seed 1).
 #
 # Usage: learned/train_shipped.sh [BUILD_DIR] [WORK_DIR]
 #   BUILD_DIR  a build with -DSSF_WITH_TORCH=ON (default: build)
@@ -37,7 +38,8 @@
 #      learned/pretrain_encoder.sh), ENCODER_VARIANTS (variants starting from it,
 #      default "vo"; empty = all from scratch), DATA_ONLY=1 (render
 #      and stop), SHARED_DATA (default $SSF_SHARED_DATA or ../shared/data beside the
-#      repository), NETWORK_CONFIG (default config/network/default.yaml; e.g. paper.yaml).
+#      repository), NETWORK_CONFIG (one config for every variant, e.g. paper.yaml; default
+#      config/network/<variant>.yaml, else default.yaml).
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
@@ -143,7 +145,9 @@ for variant in ${VARIANTS:-vo direct soft hard}; do
   # measurable from it (learned/README.md), so they train from scratch.
   encoder=()
   case " ${ENCODER_VARIANTS-vo} " in *" $variant "*) encoder=(--encoder "$encoder_file") ;; esac
-  "$ssf" train --config "${NETWORK_CONFIG:-$here/config/network/default.yaml}" --variant "$variant" --seed 1 "${epochs_arg[@]}" "${resume[@]}" "${encoder[@]}" \
+  network_config="$here/config/network/default.yaml"
+  [ -e "$here/config/network/$variant.yaml" ] && network_config="$here/config/network/$variant.yaml"
+  "$ssf" train --config "${NETWORK_CONFIG:-$network_config}" --variant "$variant" --seed 1 "${epochs_arg[@]}" "${resume[@]}" "${encoder[@]}" \
     --data "${train[@]}" --val "${val[@]}" --out "$work/$variant.pt" 2>"$logs/train_$variant.progress" \
     | tee -a "$logs/train_$variant.log"
   echo "$variant: $(( $(date +%s) - start )) s" | tee -a "$logs/times.txt"

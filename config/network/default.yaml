@@ -44,5 +44,6 @@ training:
   seed: 1
   augmentation: all           # degradation preset drawn on the fly: none | vision | all
   augment_probability: 0.5    # fraction of subsequences drawn degraded
+  mirror_probability: 0.0     # left-right mirrored subsequences (vo.yaml: 0.5)
   threads: 2
   max_frames_per_sequence: 0  # 0 = all

@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <array>
 #include <deque>
 
 #include <opencv2/core/mat.hpp>
 #include <torch/torch.h>
 
 #include "checkpoint.h"
+#include "mirror_augmentation.h"
 #include "network.h"
 #include "preprocessing.h"
 #include "ssf/estimator/so3.h"
@@ -34,7 +36,10 @@ torch::Tensor planes(const cv::Mat& image) {
 class LearnedFrontend final : public RelativePoseSource {
  public:
   LearnedFrontend(LoadedModel model, const LearnedFrontendOptions& options)
-      : model_(std::move(model)), options_(options) {
+      : model_(std::move(model)),
+        options_(options),
+        mirror_(options.T_B_C, options.T_B_I),
+        mirror_averaging_(options.mirror_averaging.value_or(model_.config.training.mirror_probability > 0.0)) {
     torch::set_num_threads(std::max(1, options.threads));
     if (!options.deterministic_masks) torch::manual_seed(options.seed);
     model_.net->eval();
@@ -62,9 +67,19 @@ class LearnedFrontend final : public RelativePoseSource {
     std::vector<float> imu = resampleImuWindow(window, previous_t_imu_, t_imu, network.inertial.window_samples);
 
     torch::NoGradGuard no_grad;
-    const torch::Tensor pair = torch::cat({planes(*previous_), planes(image)}, 1);
-    const torch::Tensor imu_tensor =
+    torch::Tensor pair = torch::cat({planes(*previous_), planes(image)}, 1);
+    torch::Tensor imu_tensor =
         torch::from_blob(imu.data(), {1, network.inertial.window_samples, kImuChannels}, torch::kFloat32);
+    std::vector<float> imu_mirrored;
+    if (mirror_averaging_) {  // row 1 of the batch: the mirrored stream
+      imu_mirrored = imu;
+      mirror_.mirrorImuWindow(imu_mirrored, kImuChannels);
+      pair = torch::cat({pair, pair.flip({3})}, 0);
+      imu_tensor = torch::cat(
+          {imu_tensor, torch::from_blob(imu_mirrored.data(), {1, network.inertial.window_samples, kImuChannels},
+                                        torch::kFloat32)},
+          0);
+    }
     const MaskMode mode = options_.deterministic_masks ? MaskMode::kDeterministic : MaskMode::kStochastic;
     auto [fused, mask] = model_.net->encodePairs(pair, imu_tensor, network.fusion.temperature_end, mode);
     torch::Tensor pose, logvar;
@@ -72,21 +87,26 @@ class LearnedFrontend final : public RelativePoseSource {
     if (carry) {
       auto [p, lv, state] = model_.net->regress(fused.unsqueeze(1), state_);
       state_ = state;
-      pose = p[0][0];
-      logvar = lv[0][0];
+      pose = p.select(1, 0);
+      logvar = lv.select(1, 0);
     } else {
       window_.push_back(fused);
       while (static_cast<int>(window_.size()) > network.regressor.window) window_.pop_front();
-      const torch::Tensor sequence = torch::cat(std::vector<torch::Tensor>(window_.begin(), window_.end()), 0);
-      auto [p, lv, state] = model_.net->regress(sequence.unsqueeze(0));
-      pose = p[0][p.size(1) - 1];
-      logvar = lv[0][lv.size(1) - 1];
+      const torch::Tensor sequence = torch::stack(std::vector<torch::Tensor>(window_.begin(), window_.end()), 1);
+      auto [p, lv, state] = model_.net->regress(sequence);
+      pose = p.select(1, p.size(1) - 1);
+      logvar = lv.select(1, lv.size(1) - 1);
     }
-    const torch::Tensor physical = model_.net->denormalizePose(pose).to(torch::kFloat64);
-    const torch::Tensor variance =
-        (torch::exp(logvar.clamp(-30.0, 30.0)) * model_.net->targetStd().pow(2)).to(torch::kFloat64);
-    const auto* v = physical.data_ptr<double>();
-    const auto* var = variance.data_ptr<double>();
+    // [B, 6] in physical units, B = 1 or 2 (mirror averaging).
+    const torch::Tensor physical = model_.net->denormalizePose(pose).to(torch::kFloat64).contiguous();
+    const torch::Tensor variances =
+        (torch::exp(logvar.clamp(-30.0, 30.0)) * model_.net->targetStd().pow(2)).to(torch::kFloat64).contiguous();
+    std::array<double, 6> v{}, var{};
+    for (int i = 0; i < 6; ++i) {
+      v[i] = physical[0][i].item<double>();
+      var[i] = variances[0][i].item<double>();
+    }
+    if (mirror_averaging_) averageWithMirrored(physical[1], variances[1], v, var);
 
     RelativePoseMeasurement m;
     m.t_prev_ns = previous_t_cam_;
@@ -104,6 +124,32 @@ class LearnedFrontend final : public RelativePoseSource {
     remember(frame, t_imu, std::move(image), image_missing);
     m.inference_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return m;
+  }
+
+  /// v, var := the mean of the stream's answer and the mirrored stream's answer mapped back
+  /// (MirrorAugmentation::meanWithMirrored). The variance is the mean of the two, each mapped
+  /// per axis through the reflection's squared entries: the two answers are strongly
+  /// correlated, so their mean is not taken as tighter than either.
+  void averageWithMirrored(const torch::Tensor& pose, const torch::Tensor& variance, std::array<double, 6>& v,
+                           std::array<double, 6>& var) const {
+    auto poseOf = [](const double* x) {
+      return SE3(so3::expQuat(Eigen::Vector3d(x[3], x[4], x[5])), Eigen::Vector3d(x[0], x[1], x[2]));
+    };
+    std::array<double, 6> mirrored{};
+    for (int i = 0; i < 6; ++i) mirrored[i] = pose[i].item<double>();
+    const SE3 mean = mirror_.meanWithMirrored(poseOf(v.data()), poseOf(mirrored.data()));
+    const Eigen::Vector3d r = so3::log(mean.rotation());
+    for (int i = 0; i < 3; ++i) {
+      v[i] = mean.translation()[i];
+      v[3 + i] = r[i];
+    }
+    const Eigen::Matrix3d squared = mirror_.bodyReflection().cwiseAbs2();
+    for (int block = 0; block < 6; block += 3) {
+      const Eigen::Vector3d mirrored_var(variance[block].item<double>(), variance[block + 1].item<double>(),
+                                         variance[block + 2].item<double>());
+      const Eigen::Vector3d back_var = squared * mirrored_var;
+      for (int i = 0; i < 3; ++i) var[block + i] = 0.5 * (var[block + i] + back_var[i]);
+    }
   }
 
   void reset() override {
@@ -125,6 +171,8 @@ class LearnedFrontend final : public RelativePoseSource {
 
   LoadedModel model_;
   LearnedFrontendOptions options_;
+  MirrorAugmentation mirror_;
+  bool mirror_averaging_ = false;
   std::vector<ImuSample> imu_;
   std::optional<cv::Mat> previous_;
   bool previous_missing_ = false;

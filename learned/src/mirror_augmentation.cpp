@@ -4,7 +4,7 @@
 
 namespace ssf::learned {
 
-MirrorAugmentation::MirrorAugmentation(const SE3& T_B_C, const SE3& T_B_I) {
+MirrorAugmentation::MirrorAugmentation(const SE3& T_B_C, const SE3& T_B_I) : T_B_C_(T_B_C) {
   const Eigen::Matrix3d R = T_B_C.rotationMatrix();
   const Eigen::Matrix3d M = Eigen::Vector3d(-1.0, 1.0, 1.0).asDiagonal();
   M_B_ = R * M * R.transpose();
@@ -21,6 +21,17 @@ std::array<float, 6> MirrorAugmentation::mirrorTarget(const std::array<float, 6>
   return {static_cast<float>(t_mirrored.x()), static_cast<float>(t_mirrored.y()),
           static_cast<float>(t_mirrored.z()), static_cast<float>(r_mirrored.x()),
           static_cast<float>(r_mirrored.y()), static_cast<float>(r_mirrored.z())};
+}
+
+SE3 MirrorAugmentation::meanWithMirrored(const SE3& T, const SE3& T_mirrored_stream) const {
+  const SE3 T_C_B = T_B_C_.inverse();
+  const SE3 a = T_C_B * T * T_B_C_;
+  const SE3 b = T_C_B * T_mirrored_stream * T_B_C_;
+  // The camera-frame mirror: t -> M t, r -> -M r with M = diag(-1, 1, 1).
+  const Eigen::Vector3d flip_t(-1.0, 1.0, 1.0), flip_r(1.0, -1.0, -1.0);
+  const Eigen::Vector3d t = 0.5 * (a.translation() + flip_t.cwiseProduct(b.translation()));
+  const Eigen::Vector3d r = 0.5 * (so3::log(a.rotation()) + flip_r.cwiseProduct(so3::log(b.rotation())));
+  return T_B_C_ * SE3(so3::expQuat(r), t) * T_C_B;
 }
 
 void MirrorAugmentation::mirrorImuWindow(std::vector<float>& window, int channels) const {

@@ -36,12 +36,18 @@ class MirrorAugmentation {
   /// gyro (0..2), accel (3..5); further channels (the window length) are kept.
   void mirrorImuWindow(std::vector<float>& window, int channels) const;
 
+  /// The mean of a body motion T and the mirror of `T_mirrored_stream` (the answer for the
+  /// mirrored pair), taken on (t, rotation vector) in the camera frame, where the mirror is
+  /// linear: so the mean for the mirrored world is exactly the mirror of this mean.
+  SE3 meanWithMirrored(const SE3& T, const SE3& T_mirrored_stream) const;
+
   const Eigen::Matrix3d& bodyReflection() const { return M_B_; }
 
  private:
   Eigen::Matrix3d M_B_;     ///< the reflection's linear part in the body frame
   Eigen::Matrix3d M_I_;     ///< the same in the IMU sensor frame
   Eigen::Vector3d offset_;  ///< (I - M_B) p_B_C: S p = M_B p + offset
+  SE3 T_B_C_;
 };
 
 }  // namespace ssf::learned

@@ -159,39 +159,44 @@ YAML::Node child(const YAML::Node& node, const std::string& dotted) {
 
 /// Rejects keys no field knows (typos would otherwise silently keep defaults).
 void checkUnknownKeys(const YAML::Node& node, const std::string& prefix, const std::vector<Field>& fields,
-                      const std::string& source) {
+                      const std::string& source, bool allow_base) {
   if (!node.IsMap()) {
     throw InputError(source, node.Mark().line + 1, prefix.empty() ? "(document)" : prefix, "must be a mapping");
   }
   for (const auto& entry : node) {
     const std::string key = entry.first.as<std::string>();
     const std::string full = prefix.empty() ? key : prefix + "." + key;
+    if (full == "base") {
+      if (!allow_base) throw InputError(source, entry.first.Mark().line + 1, full, "is read only from a file");
+      continue;
+    }
     bool is_field = false, is_section = false;
     for (const Field& f : fields) {
       if (fullKey(f) == full) is_field = true;
       if (f.section == full || f.section.rfind(full + ".", 0) == 0) is_section = true;
     }
     if (is_section) {
-      checkUnknownKeys(entry.second, full, fields, source);
+      checkUnknownKeys(entry.second, full, fields, source, false);
     } else if (!is_field) {
       throw InputError(source, entry.first.Mark().line + 1, full, "unknown key");
     }
   }
 }
 
-}  // namespace
-
-LearnedConfig parseLearnedConfig(const std::string& yaml_text, const std::string& source_name) {
-  YAML::Node root;
+YAML::Node loadYaml(const std::string& yaml_text, const std::string& source_name) {
   try {
-    root = YAML::Load(yaml_text);
+    return YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw InputError(source_name, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
   }
-  LearnedConfig config;
+}
+
+LearnedConfig parseOnto(const YAML::Node& root, const std::string& source_name, const LearnedConfig& start,
+                        bool allow_base) {
+  LearnedConfig config = start;
   std::string variant = toString(config.network.fusion.variant);
   std::vector<Field> fields = fieldsOf(config, &variant);
-  if (!root.IsNull()) checkUnknownKeys(root, "", fields, source_name);
+  if (!root.IsNull()) checkUnknownKeys(root, "", fields, source_name, allow_base);
   for (Field& f : fields) {
     const YAML::Node node = root.IsNull() ? YAML::Node() : child(root, fullKey(f));
     if (!node.IsDefined() || node.IsNull()) continue;
@@ -212,13 +217,32 @@ LearnedConfig parseLearnedConfig(const std::string& yaml_text, const std::string
   return config;
 }
 
-LearnedConfig loadLearnedConfig(const std::filesystem::path& path) {
+LearnedConfig loadFile(const std::filesystem::path& path, int depth) {
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), 0, "", "cannot open network config");
   std::stringstream text;
   text << in.rdbuf();
-  return parseLearnedConfig(text.str(), path.string());
+  const YAML::Node root = loadYaml(text.str(), path.string());
+  LearnedConfig start;
+  if (root.IsMap() && root["base"].IsDefined()) {
+    const YAML::Node base = root["base"];
+    const std::int64_t line = base.Mark().line + 1;
+    if (!base.IsScalar()) throw InputError(path.string(), line, "base", "must be a file name");
+    if (depth >= 8) throw InputError(path.string(), line, "base", "chain deeper than 8 files (a cycle?)");
+    start = loadFile(path.parent_path() / base.as<std::string>(), depth + 1);
+  }
+  return parseOnto(root, path.string(), start, true);
 }
+
+}  // namespace
+
+LearnedConfig parseLearnedConfig(const std::string& yaml_text, const std::string& source_name,
+                                 const LearnedConfig& start) {
+  return parseOnto(loadYaml(yaml_text, source_name), source_name, start, false);
+}
+
+LearnedConfig loadLearnedConfig(const std::filesystem::path& path) { return loadFile(path, 0); }
+
 
 void validateLearnedConfig(const LearnedConfig& config, const std::string& source_name) {
   LearnedConfig copy = config;

@@ -18,7 +18,7 @@ namespace {
 const std::filesystem::path kConfigDir = std::filesystem::path(SSF_SOURCE_DIR) / "config" / "network";
 
 TEST(LearnedConfig, ShippedConfigsParseAndRoundTrip) {
-  for (const char* name : {"default.yaml", "paper.yaml"}) {
+  for (const char* name : {"default.yaml", "paper.yaml", "vo.yaml"}) {
     const LearnedConfig config = loadLearnedConfig(kConfigDir / name);
     EXPECT_EQ(toYaml(parseLearnedConfig(toYaml(config), "round trip")), toYaml(config)) << name;
   }
@@ -27,6 +27,33 @@ TEST(LearnedConfig, ShippedConfigsParseAndRoundTrip) {
   EXPECT_DOUBLE_EQ(paper.network.visual.channel_multiplier, 1.0);
   EXPECT_EQ(paper.network.regressor.hidden_size, 512);
   EXPECT_EQ(loadLearnedConfig(kConfigDir / "default.yaml").network.regressor.bidirectional, false);
+}
+
+TEST(LearnedConfig, BaseFileSuppliesWhatAFileLeavesOut) {
+  const LearnedConfig base = loadLearnedConfig(kConfigDir / "default.yaml");
+  const LearnedConfig vo = loadLearnedConfig(kConfigDir / "vo.yaml");
+  EXPECT_EQ(vo.network.fusion.variant, FusionVariant::kVisionOnly);
+  EXPECT_EQ(vo.training.kappa, 4.0);
+  EXPECT_EQ(vo.training.mirror_probability, 0.5);
+  // Everything else is default.yaml's: put the two differences back and the YAML matches.
+  LearnedConfig restored = vo;
+  restored.network.fusion.variant = base.network.fusion.variant;
+  restored.training.kappa = base.training.kappa;
+  restored.training.mirror_probability = base.training.mirror_probability;
+  EXPECT_EQ(toYaml(restored), toYaml(base));
+
+  const std::filesystem::path dir = ssf::test::makeTempDir("learned_base");
+  std::ofstream(dir / "a.yaml") << "base: b.yaml\ntraining:\n  epochs: 3\n";
+  std::ofstream(dir / "b.yaml") << "base: a.yaml\n";
+  try {
+    loadLearnedConfig(dir / "a.yaml");
+    FAIL() << "a cycle of base files must fail";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("base"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "c.yaml") << "base: missing.yaml\n";
+  EXPECT_THROW(loadLearnedConfig(dir / "c.yaml"), InputError);
+  EXPECT_THROW(parseLearnedConfig("base: default.yaml\n", "text"), InputError);
 }
 
 TEST(LearnedConfig, BadValuesNameFileLineAndKey) {

@@ -3,10 +3,12 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 #include <torch/torch.h>
 
 #include "checkpoint.h"
 #include "learned_test_support.h"
+#include "mirror_augmentation.h"
 #include "network.h"
 #include "ssf/datasets/dataset.h"
 #include "ssf/estimator/input_error.h"
@@ -313,6 +315,69 @@ TEST_F(LearnedNetwork, StreamingFrontendMatchesTheBatchForwardAndFlagsMissingInp
   EXPECT_TRUE(m2->image_missing);  // the previous frame of the pair was missing
   EXPECT_TRUE(m2->imu_missing);    // no samples were fed for either window
   EXPECT_TRUE(m2->T_prev_curr.translation().allFinite());
+}
+
+// A model trained with mirrored samples streams each pair beside its mirror and averages
+// them, so the stream of the mirrored world gives exactly the mirrored answers. A random
+// network is not equivariant by itself, which the run without averaging shows.
+TEST_F(LearnedNetwork, MirrorAveragingIsExactlyMirrorEquivariant) {
+  const auto dir = ssf::test::makeTempDir("learned_mirror");
+  LearnedConfig config = configFor(FusionVariant::kSoft);
+  config.training.mirror_probability = 0.5;
+  SelectiveFusionNet net = randomNet(config);
+  saveModel(dir / "m.pt", config, net);
+  const Sequence raw = readDataset(test::tinySequence());
+  const CameraStream& cam = raw.cameras[0];
+  const MirrorAugmentation mirror(cam.calibration.T_B_C, raw.imu_calibration.T_B_I);
+
+  auto run = [&](bool mirrored_world, std::optional<bool> averaging) {
+    LearnedFrontendOptions options;
+    options.time_offset_ns = cam.calibration.time_offset_ns;
+    options.T_B_C = cam.calibration.T_B_C;
+    options.T_B_I = raw.imu_calibration.T_B_I;
+    options.mirror_averaging = averaging;
+    auto frontend = loadLearnedFrontend(dir / "m.pt", options);
+    std::vector<std::array<float, 6>> out;
+    std::size_t next_imu = 0;
+    for (int k = 0; k <= 5; ++k) {
+      const TimestampNs t_imu = cam.frames[k].t_ns + options.time_offset_ns;
+      for (; next_imu < raw.imu.size() && raw.imu[next_imu].t_ns <= t_imu; ++next_imu) {
+        ImuSample sample = raw.imu[next_imu];
+        if (mirrored_world) {
+          std::vector<float> v = {float(sample.gyro.x()),  float(sample.gyro.y()),  float(sample.gyro.z()),
+                                  float(sample.accel.x()), float(sample.accel.y()), float(sample.accel.z()), 0.f};
+          mirror.mirrorImuWindow(v, 7);
+          sample.gyro = Eigen::Vector3d(v[0], v[1], v[2]);
+          sample.accel = Eigen::Vector3d(v[3], v[4], v[5]);
+        }
+        frontend->feedImu(sample);
+      }
+      auto pixels = std::make_shared<cv::Mat>(cam.loadImage(k));
+      if (mirrored_world) cv::flip(cam.loadImage(k), *pixels, 1);
+      FrameInput frame;
+      frame.t_ns = cam.frames[k].t_ns;
+      frame.index = k;
+      frame.image = {pixels->cols, pixels->rows, 1, pixels->step[0], pixels->data, pixels};
+      if (const auto m = frontend->feedFrame(frame)) {
+        const Eigen::Vector3d t = m->T_prev_curr.translation(), r = so3::log(m->T_prev_curr.rotation());
+        out.push_back({float(t.x()), float(t.y()), float(t.z()), float(r.x()), float(r.y()), float(r.z())});
+      }
+    }
+    return out;
+  };
+  const auto world = run(false, std::nullopt), mirrored = run(true, std::nullopt);
+  const auto world_plain = run(false, false), mirrored_plain = run(true, false);
+  ASSERT_EQ(world.size(), 5u);
+  double plain_asymmetry = 0.0;
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    const std::array<float, 6> expected = mirror.mirrorTarget(world[i]);
+    const std::array<float, 6> expected_plain = mirror.mirrorTarget(world_plain[i]);
+    for (int c = 0; c < 6; ++c) {
+      EXPECT_NEAR(mirrored[i][c], expected[c], 2e-5) << i << " " << c;
+      plain_asymmetry = std::max(plain_asymmetry, double(std::abs(mirrored_plain[i][c] - expected_plain[c])));
+    }
+  }
+  EXPECT_GT(plain_asymmetry, 1e-3);
 }
 
 }  // namespace

@@ -8,13 +8,21 @@
 // count, each with its flag set (degraded_sequence.h), as in training. Variance is
 // exp(log-variance head) scaled back to physical units; selection rates are the mask
 // means over the visual and inertial halves of the fused feature.
+//
+// Mirror averaging: a model trained with left-right mirrored samples
+// (training.mirror_probability > 0) also runs the mirrored pair and IMU window in a
+// stream of its own, maps that answer back through the mirror and averages the two. The
+// average is exactly mirror-equivariant, so a bias toward one turning direction the
+// network kept despite the balanced training cancels (learned/models/README.md).
 // Not thread-safe (one stream per object); torch's intra-op thread count is global.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "ssf/estimator/relative_pose_measurement.h"
+#include "ssf/estimator/se3.h"
 #include "ssf/learned/network_config.h"
 
 namespace ssf::learned {
@@ -24,6 +32,10 @@ struct LearnedFrontendOptions {
   bool deterministic_masks = true;    ///< hard fusion: argmax at test time (false: Gumbel noise, random runs)
   std::int64_t time_offset_ns = 0;    ///< td: t_imu = t_cam + td [ns]
   std::uint64_t seed = 0;             ///< Gumbel noise seed when deterministic_masks is false
+  /// Mirror averaging (above): unset = when the model was trained with mirrored samples.
+  std::optional<bool> mirror_averaging;
+  SE3 T_B_C;                          ///< camera -> body, for the mirror (cam0's extrinsic)
+  SE3 T_B_I;                          ///< IMU sensor -> body, for the mirrored IMU window
 };
 
 /// Loads and validates a model file; throws InputError for a missing, corrupted,

@@ -107,9 +107,13 @@ struct LearnedConfig {
   TrainingConfig training;
 };
 
-/// Throws InputError naming file, line and key.
+/// Throws InputError naming file, line and key. A file may start from another one with a
+/// top-level `base: other.yaml` (relative to the file): its keys then override the base's,
+/// so a variant's config states only what differs (config/network/vo.yaml).
 LearnedConfig loadLearnedConfig(const std::filesystem::path& path);
-LearnedConfig parseLearnedConfig(const std::string& yaml_text, const std::string& source_name);
+/// Keys override `start` (the built-in defaults when omitted); `base` is for files only.
+LearnedConfig parseLearnedConfig(const std::string& yaml_text, const std::string& source_name,
+                                 const LearnedConfig& start = {});
 /// Range and consistency checks for a config built in code.
 void validateLearnedConfig(const LearnedConfig& config, const std::string& source_name = "config");
 /// The YAML form parseLearnedConfig reads.
