@@ -2,10 +2,13 @@
 // API (loadLearnedFrontend -> feedFrame) at 1 and 2 torch threads, for the default and
 // the paper-size config, and training throughput (frame pairs per minute) of the
 // default config (forward + backward + Adam on batches of 8 subsequences x 8 pairs).
+// The vo rows time the shipped vision-only config (vo.yaml) with its mirror averaging
+// (each pair and its mirror, learned_frontend.h) and without it.
 // Random weights: speed does not depend on them. Run with --benchmark_repetitions=5
 // and read the medians; preload libtcmalloc_minimal.so.4 as training does.
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -35,10 +38,11 @@ std::filesystem::path modelFile(const std::string& name) {
   return path;
 }
 
-void BM_Inference(benchmark::State& state, const std::string& name) {
+void BM_Inference(benchmark::State& state, const std::string& name, std::optional<bool> mirror_averaging) {
   const int threads = static_cast<int>(state.range(0));
   LearnedFrontendOptions options;
   options.threads = threads;
+  options.mirror_averaging = mirror_averaging;
   auto frontend = loadLearnedFrontend(modelFile(name), options);
   // A 752x480 EuRoC-size gray frame: resizing is part of the per-frame cost.
   auto pixels = std::make_shared<cv::Mat>(480, 752, CV_8UC1);
@@ -91,8 +95,14 @@ void BM_TrainingStep(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations() * b * l) * 60.0, benchmark::Counter::kIsRate);
 }
 
-BENCHMARK_CAPTURE(BM_Inference, default, std::string("default"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Inference, paper, std::string("paper"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Inference, default, std::string("default"), std::nullopt)
+    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Inference, paper, std::string("paper"), std::nullopt)
+    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Inference, vo_mirror_averaged, std::string("vo"), std::nullopt)
+    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Inference, vo_single, std::string("vo"), std::optional<bool>(false))
+    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TrainingStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
