@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
 
     ssf::learned::LearnedFrontendOptions options;
     options.time_offset_ns = td;
+    options.T_B_C = camera.calibration.T_B_C;  // the mirror of a model trained with mirrored samples
+    options.T_B_I = sequence.imu_calibration.T_B_I;
     const std::unique_ptr<ssf::RelativePoseSource> source = ssf::learned::loadLearnedFrontend(argv[1], options);
 
     std::size_t next_imu = 0, count = 0;

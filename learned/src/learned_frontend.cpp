@@ -2,9 +2,9 @@
 #include "ssf/learned/learned_frontend.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
-#include <array>
 #include <deque>
 
 #include <opencv2/core/mat.hpp>

@@ -34,8 +34,10 @@ struct LearnedFrontendOptions {
   std::uint64_t seed = 0;             ///< Gumbel noise seed when deterministic_masks is false
   /// Mirror averaging (above): unset = when the model was trained with mirrored samples.
   std::optional<bool> mirror_averaging;
-  SE3 T_B_C;                          ///< camera -> body, for the mirror (cam0's extrinsic)
-  SE3 T_B_I;                          ///< IMU sensor -> body, for the mirrored IMU window
+  /// The rig's extrinsics, which mirror averaging needs: set them from the dataset's
+  /// calibration (identity is right only for a rig whose camera is its body frame).
+  SE3 T_B_C;                          ///< camera -> body (cam0)
+  SE3 T_B_I;                          ///< IMU sensor -> body
 };
 
 /// Loads and validates a model file; throws InputError for a missing, corrupted,
