@@ -8,6 +8,7 @@ ssf_add_library(NAME evaluation
     src/absolute_error.cpp
     src/relative_error.cpp
     src/kitti_odometry.cpp
+    src/motion_bias.cpp
     src/degradation_split.cpp
     src/evaluate.cpp
     src/evaluation_json.cpp

@@ -115,6 +115,7 @@ EvaluationResult evaluate(const Trajectory& ground_truth, const Trajectory& esti
     }
     r.metrics.push_back(std::move(kitti));
   }
+  r.motion_bias = motionBias(a.T_W_B_gt, r.T_W_B_est_aligned);
   for (auto& metric : r.metrics) finish(metric, r.has_labels);
   return r;
 }

@@ -59,6 +59,15 @@ nlohmann::json toJson(const EvaluationResult& r, bool with_series) {
                 {"r_rel_deg_per_100m", r.kitti.r_rel_deg_per_100m},
                 {"segments", r.kitti.segments.size()},
                 {"per_length", per_length}};
+  const MotionBias& b = r.motion_bias;
+  j["motion_bias"] = {{"pairs", b.pairs},
+                      {"heading_error_mean_deg", b.heading_error_mean_deg},
+                      {"heading_error_std_deg", b.heading_error_std_deg},
+                      {"heading_error_slope", b.heading_error_vs_truth.slope},
+                      {"heading_error_intercept_deg", b.heading_error_vs_truth.intercept},
+                      {"step_length_ratio", b.step_length_ratio},
+                      {"step_length_gain", b.step_length_vs_truth.slope},
+                      {"step_length_offset_m", b.step_length_vs_truth.intercept}};
   j["paper"] = {{"translation_mae_m", r.find("frame_to_frame")->translation_stats.mean},
                 {"rotation_mae_deg", r.find("frame_to_frame")->rotation_stats.mean},
                 {"translation_rmse_m", r.find("frame_to_frame")->translation_stats.rmse},

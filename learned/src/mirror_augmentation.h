@@ -2,9 +2,10 @@
 // Left-right mirror augmentation (torch-free). A horizontally flipped image pair is what
 // the same rig would see moving through the world mirrored about a vertical plane, so a
 // flipped pair gets the mirrored motion as its target and a mirrored IMU window. This
-// balances left and right turns in the training set: without it the shipped vision-only
-// model carried a constant yaw bias on KITTI 10 (+0.09 deg per frame, 105 deg over the
-// drive), which heading drift turns into segment error (learned/models/README.md).
+// balances left and right turns in the training set: without it the vision-only model
+// added a constant turn of its own on KITTI 10 (+0.08 deg per frame, 91 deg over the
+// drive; `ssf evaluate`'s motion bias), which heading drift turns into segment error
+// (learned/models/README.md).
 //
 // With M = diag(-1, 1, 1) the reflection of the camera's x axis and the camera-to-body
 // extrinsic T_B_C, the reflection in the body frame is S = T_B_C M T_B_C^-1 (a plane

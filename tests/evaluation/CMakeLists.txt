@@ -6,6 +6,7 @@ ssf_add_gtest(NAME evaluation_test
     association_test.cpp
     alignment_test.cpp
     kitti_odometry_test.cpp
+    motion_bias_test.cpp
     relative_error_test.cpp
     evaluate_test.cpp
   LINK ssf::evaluation

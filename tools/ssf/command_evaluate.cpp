@@ -99,6 +99,16 @@ void printTable(std::ostream& out, const evaluation::EvaluationResult& r) {
                 cell(r.kitti.t_rel_percent, "%.4f").c_str(), cell(r.kitti.r_rel_deg_per_100m, "%.4f").c_str(),
                 r.kitti.segments.size());
   out << line;
+  const evaluation::MotionBias& bias = r.motion_bias;
+  std::snprintf(line, sizeof(line),
+                "motion bias over %zu pairs: heading error %s +- %s deg per pair = %s x true turn %s deg; "
+                "step length x %s = %s x true %s m\n",
+                bias.pairs, cell(bias.heading_error_mean_deg, "%+.4f").c_str(),
+                cell(bias.heading_error_std_deg, "%.4f").c_str(), cell(bias.heading_error_vs_truth.slope, "%+.3f").c_str(),
+                cell(bias.heading_error_vs_truth.intercept, "%+.4f").c_str(), cell(bias.step_length_ratio, "%.3f").c_str(),
+                cell(bias.step_length_vs_truth.slope, "%.3f").c_str(),
+                cell(bias.step_length_vs_truth.intercept, "%+.3f").c_str());
+  out << line;
   const auto* ate = r.find("ate");
   std::snprintf(line, sizeof(line), "ATE (%s): translation RMSE %.6f m, rotation RMSE %.6f deg\n",
                 evaluation::toString(r.alignment_method).c_str(), ate->translation_stats.rmse,

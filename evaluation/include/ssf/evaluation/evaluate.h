@@ -14,6 +14,7 @@
 #include "ssf/evaluation/association.h"
 #include "ssf/evaluation/degradation_split.h"
 #include "ssf/evaluation/kitti_odometry.h"
+#include "ssf/evaluation/motion_bias.h"
 #include "ssf/evaluation/statistics.h"
 
 namespace ssf::evaluation {
@@ -61,6 +62,7 @@ struct EvaluationResult {
   std::vector<SE3> T_W_B_est_aligned;  ///< the estimate after alignment, paired with association
   std::vector<double> distance_m;      ///< [m] ground-truth path length per associated pose
   KittiResult kitti;
+  MotionBias motion_bias;              ///< systematic heading and step-length error (motion_bias.h)
   std::vector<Metric> metrics;
   bool has_labels = false;
 
