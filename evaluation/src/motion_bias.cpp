@@ -61,8 +61,8 @@ MotionBias motionBias(const std::vector<SE3>& T_W_B_gt, const std::vector<SE3>& 
   for (const double e : turn_error) var += (e - b.heading_error_mean_deg) * (e - b.heading_error_mean_deg);
   b.heading_error_std_deg = std::sqrt(var / static_cast<double>(b.pairs));
   b.heading_error_vs_truth = fitLine(turn_gt, turn_error);
-  const double length_gt = mean(step_gt) * static_cast<double>(b.pairs);
-  b.step_length_ratio = length_gt > 0.0 ? mean(step_est) * static_cast<double>(b.pairs) / length_gt : kNaN;
+  const double mean_step_gt = mean(step_gt);
+  b.step_length_ratio = mean_step_gt > 0.0 ? mean(step_est) / mean_step_gt : kNaN;
   b.step_length_vs_truth = fitLine(step_gt, step_est);
   return b;
 }
