@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "ssf/estimator/so3.h"
+#include "ssf/evaluation/statistics.h"
 
 namespace ssf::evaluation {
 namespace {
@@ -56,10 +57,9 @@ MotionBias motionBias(const std::vector<SE3>& T_W_B_gt, const std::vector<SE3>& 
     step_est.push_back((T_W_B_est[k].translation() - T_W_B_est[k - 1].translation()).norm());
   }
   b.pairs = turn_gt.size();
-  b.heading_error_mean_deg = mean(turn_error);
-  double var = 0.0;
-  for (const double e : turn_error) var += (e - b.heading_error_mean_deg) * (e - b.heading_error_mean_deg);
-  b.heading_error_std_deg = std::sqrt(var / static_cast<double>(b.pairs));
+  const ErrorStatistics heading = computeStatistics(turn_error);  // population std, as evo
+  b.heading_error_mean_deg = heading.mean;
+  b.heading_error_std_deg = heading.std;
   b.heading_error_vs_truth = fitLine(turn_gt, turn_error);
   const double mean_step_gt = mean(step_gt);
   b.step_length_ratio = mean_step_gt > 0.0 ? mean(step_est) / mean_step_gt : kNaN;
