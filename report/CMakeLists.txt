@@ -7,7 +7,12 @@ ssf_add_library(NAME report
     src/gnuplot.cpp
     src/writer.cpp
     src/evaluation_report.cpp
+    src/estimator_style.cpp
+    src/axis_limits.cpp
     src/comparison_tables.cpp
+    src/comparison_headline.cpp
+    src/comparison_sweep.cpp
+    src/comparison_speed.cpp
     src/comparison_figures.cpp
     src/comparison_frame_table.cpp
     src/comparison_report.cpp

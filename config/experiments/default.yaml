@@ -32,6 +32,12 @@ conditions:
   - {name: missing_imu, datasets: [car]}
   - {name: spatial_misalignment, datasets: [car]}
   - {name: temporal_misalignment, datasets: [car]}
+# Robustness curves (report section "Robustness curves"): the vision preset and the
+# all preset at rising event rates on the car and the MAV. Rate 0 and the preset's own
+# rate (10 % / 5 %) share the runs of normal / vision / all, so each sweep adds two rates.
+sweeps:
+  - {name: vision_rate, preset: vision, rates: [0, 0.1, 0.25, 0.5], datasets: [car, mav]}
+  - {name: all_rate, preset: all, rates: [0, 0.05, 0.15, 0.3], datasets: [car, mav]}
 # Names this build does not register (e.g. learned ones without libtorch) are
 # skipped with a note in the report.
 unregistered_estimators: skip

@@ -12,6 +12,9 @@ conditions:
   - normal
   - all
   - {name: missing_image, profiles: [car]}
+# A small robustness sweep: rate 0 and 0.2 share the normal / missing_image runs.
+sweeps:
+  - {name: missing_rate, kind: missing_image, rates: [0, 0.2, 0.4], datasets: [car]}
 # `fail` keeps listed names this build lacks as Fail rows (tests check the reason).
 unregistered_estimators: fail
 estimators:

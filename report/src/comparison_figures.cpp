@@ -1,116 +1,167 @@
 // Figures of the comparison report (see comparison_report.h).
-#include <cctype>
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
+#include "axis_limits.h"
 #include "comparison_parts.h"
+#include "ssf/report/estimator_style.h"
 
 namespace ssf::report::comparison {
 namespace {
 
-// Okabe-Ito palette (colour-blind safe), as the evaluation report; ground truth is black.
-const char* kPalette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442"};
-std::string color(std::size_t i) { return kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))]; }
 const char* kAxisNames[3] = {"x", "y", "z"};
-
-std::string safeId(std::string text) {
-  for (char& c : text) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
-  }
-  return text;
-}
 
 // Every dataset reader gives a z-up world (simulator, EuRoC, KITTI raw oxts), so the
 // top view is x/y; picking the widest axes would turn a straight drive into a side view.
-std::pair<int, int> axesOf(const std::vector<Eigen::Vector3d>&) { return {0, 1}; }
-
-Series positions(const std::string& name, const std::vector<Eigen::Vector3d>& p, std::pair<int, int> axes,
-                 const std::string& colour, Series::Style style) {
+Series topView(const std::string& name, const std::vector<Eigen::Vector3d>& p) {
   Series s;
   s.name = name;
-  s.color = colour;
-  s.style = style;
   for (const Eigen::Vector3d& x : p) {
-    s.x.push_back(x[axes.first]);
-    s.y.push_back(x[axes.second]);
+    s.x.push_back(x[0]);
+    s.y.push_back(x[1]);
   }
   return s;
 }
 
+Series reference(const std::vector<Eigen::Vector3d>& p_W_gt) {
+  Series gt = topView("ground truth", p_W_gt);
+  gt.color = referenceStyle().color;
+  gt.line_width = 3.5;
+  return gt;
+}
+
+/// A figure from per-family panels: one panel alone is a plain line plot.
+Plot panelsOrPlot(std::string title, std::vector<LinePlot> panels) {
+  if (panels.size() == 1) {
+    panels.front().title = title + " — " + panels.front().title;
+    return panels.front();
+  }
+  PanelPlot plot;
+  plot.title = std::move(title);
+  plot.columns = panels.size();
+  plot.panels = std::move(panels);
+  return plot;
+}
+
+/// " a, b, c" without repeats (an estimator leaves the frame in one panel only, but say it once).
+std::string joined(const std::vector<std::string>& names) {
+  std::vector<std::string> seen;
+  std::string out;
+  for (const std::string& n : names) {
+    if (std::find(seen.begin(), seen.end(), n) != seen.end()) continue;
+    seen.push_back(n);
+    out += (out.empty() ? " " : ", ") + n;
+  }
+  return out;
+}
+
+/// The top views of one dataset x condition, one panel per family, the ground truth on top.
+std::optional<Figure> trajectoryFigure(const ComparisonInput& input, const Cells& cells, std::size_t d, std::size_t c,
+                                       const std::vector<LineStyle>& styles) {
+  std::vector<LinePlot> panels;
+  const std::vector<Eigen::Vector3d>* p_W_gt = nullptr;
+  std::vector<std::string> failed;
+  for (const std::string& family : familiesOf(input)) {
+    LinePlot panel;
+    panel.title = family;
+    panel.equal_axes = true;
+    panel.x_label = std::string(kAxisNames[0]) + " [m]";
+    panel.y_label = std::string(kAxisNames[1]) + " [m]";
+    for (std::size_t e = 0; e < input.estimators.size(); ++e) {
+      const CellRuns* cell = input.estimators[e].family == family ? cells.find(d, c, e) : nullptr;
+      if (cell == nullptr) continue;
+      const ComparisonRun* run = cell->firstOk();
+      if (run == nullptr || !run->figures) {
+        failed.push_back(input.estimators[e].label);
+        continue;
+      }
+      p_W_gt = &run->figures->p_W_gt;
+      Series s = topView(input.estimators[e].label, run->figures->p_W_est);
+      applyStyle(styles[e], s);
+      panel.series.push_back(std::move(s));
+    }
+    if (!panel.series.empty()) panels.push_back(std::move(panel));
+  }
+  if (p_W_gt == nullptr) return std::nullopt;
+  for (LinePlot& panel : panels) panel.series.push_back(reference(*p_W_gt));  // last: drawn on top
+  const std::vector<std::string> leaving = fitTopView(panels);
+  std::string caption = "Fig. 3 — top view of the aligned trajectories on " + input.datasets[d].name + " under " +
+                        input.conditions[c].name + " (first seed), one panel per family, the ground truth in bold "
+                        "black on top. Axes hold the whole ground truth and the central 96 % of each estimate.";
+  if (!leaving.empty()) caption += " Partly outside the frame:" + joined(leaving) + ".";
+  if (!failed.empty()) caption += " Not drawn (Fail):" + joined(failed) + ".";
+  return Figure{safeId("traj_" + input.datasets[d].name + "_" + input.conditions[c].name), caption,
+                panelsOrPlot(input.datasets[d].name + " — " + input.conditions[c].name, std::move(panels))};
+}
+
+/// The clean condition of `dataset` when there is one, else its first.
+std::size_t cleanOrFirst(const ComparisonInput& input, const std::vector<std::size_t>& conditions) {
+  for (std::size_t k : conditions) {
+    if (input.conditions[k].clean) return k;
+  }
+  return conditions.front();
+}
+
 }  // namespace
 
+std::vector<LineStyle> stylesOf(const ComparisonInput& input) {
+  std::vector<std::string> names;
+  for (const ComparisonEstimator& e : input.estimators) names.push_back(e.name.empty() ? e.label : e.name);
+  return estimatorStyles(names);
+}
+
 std::vector<Figure> trajectoryFigures(const ComparisonInput& input, const Cells& cells) {
+  const std::vector<LineStyle> styles = stylesOf(input);
   std::vector<Figure> figures;
   for (std::size_t d = 0; d < input.datasets.size(); ++d) {
     for (std::size_t c : cells.conditionsOf(d)) {
-      LinePlot plot;
-      plot.equal_axes = true;
-      std::pair<int, int> axes{0, 1};
-      bool have_gt = false;
-      std::vector<std::string> failed;
-      for (std::size_t e = 0; e < input.estimators.size(); ++e) {
-        const CellRuns* cell = cells.find(d, c, e);
-        if (cell == nullptr) continue;
-        const ComparisonRun* run = cell->firstOk();
-        if (run == nullptr || !run->figures) {
-          failed.push_back(input.estimators[e].label);
-          continue;
-        }
-        if (!have_gt) {
-          axes = axesOf(run->figures->p_W_gt);
-          plot.series.push_back(positions("ground truth", run->figures->p_W_gt, axes, "black", Series::Style::kDashed));
-          have_gt = true;
-        }
-        plot.series.push_back(
-            positions(input.estimators[e].label, run->figures->p_W_est, axes, color(e), Series::Style::kLine));
-      }
-      if (!have_gt) continue;
-      plot.title = input.datasets[d].name + " — " + input.conditions[c].name;
-      plot.x_label = std::string(kAxisNames[axes.first]) + " [m]";
-      plot.y_label = std::string(kAxisNames[axes.second]) + " [m]";
-      std::string caption = "Fig. 3 — top view of the aligned trajectories on " + input.datasets[d].name + " under " +
-                            input.conditions[c].name + " (first seed).";
-      if (!failed.empty()) {
-        caption += " Not drawn (Fail):";
-        for (const std::string& f : failed) caption += " " + f;
-        caption += ".";
-      }
-      figures.push_back({safeId("traj_" + input.datasets[d].name + "_" + input.conditions[c].name), caption, plot});
+      if (std::optional<Figure> f = trajectoryFigure(input, cells, d, c, styles)) figures.push_back(std::move(*f));
     }
   }
   return figures;
 }
 
 std::vector<Figure> errorOverDistanceFigures(const ComparisonInput& input, const Cells& cells) {
+  const std::vector<LineStyle> styles = stylesOf(input);
   std::vector<Figure> figures;
   for (std::size_t d = 0; d < input.datasets.size(); ++d) {
     const std::vector<std::size_t> conditions = cells.conditionsOf(d);
     if (conditions.empty()) continue;
-    // The clean condition when there is one, else the first.
-    std::size_t c = conditions.front();
-    for (std::size_t k : conditions) {
-      if (input.conditions[k].clean) {
-        c = k;
-        break;
+    const std::size_t c = cleanOrFirst(input, conditions);
+    std::vector<LinePlot> panels;
+    std::vector<double> all_errors;
+    for (const std::string& family : familiesOf(input)) {
+      LinePlot panel;
+      panel.title = family;
+      panel.x_label = "distance travelled [m]";
+      panel.y_label = "per-frame translation error [m]";
+      for (std::size_t e = 0; e < input.estimators.size(); ++e) {
+        const CellRuns* cell = input.estimators[e].family == family ? cells.find(d, c, e) : nullptr;
+        const ComparisonRun* run = cell ? cell->firstOk() : nullptr;
+        if (run == nullptr || !run->figures) continue;
+        Series s;
+        s.name = input.estimators[e].label;
+        s.x = run->figures->pair_distance_m;
+        s.y = run->figures->pair_translation_error;
+        applyStyle(styles[e], s);
+        s.line_width = 1.5;
+        all_errors.insert(all_errors.end(), s.y.begin(), s.y.end());
+        panel.series.push_back(std::move(s));
       }
+      if (!panel.series.empty()) panels.push_back(std::move(panel));
     }
-    LinePlot plot;
-    plot.title = "Per-frame translation error over distance — " + input.datasets[d].name + ", " + input.conditions[c].name;
-    plot.x_label = "distance travelled [m]";
-    plot.y_label = "per-frame translation error [m]";
-    for (std::size_t e = 0; e < input.estimators.size(); ++e) {
-      const CellRuns* cell = cells.find(d, c, e);
-      const ComparisonRun* run = cell ? cell->firstOk() : nullptr;
-      if (run == nullptr || !run->figures) continue;
-      Series s;
-      s.name = input.estimators[e].label;
-      s.color = color(e);
-      s.x = run->figures->pair_distance_m;
-      s.y = run->figures->pair_translation_error;
-      plot.series.push_back(std::move(s));
-    }
-    if (plot.series.empty()) continue;
-    figures.push_back({safeId("error_distance_" + input.datasets[d].name),
-                       "Per-frame relative translation error against distance travelled (first seed).", plot});
+    if (panels.empty()) continue;
+    const ErrorAxis axis = errorAxis(all_errors);
+    for (LinePlot& panel : panels) panel.y_range = std::make_pair(0.0, axis.top);
+    std::string caption = "Per-frame relative translation error against distance travelled on " +
+                          input.datasets[d].name + " under " + input.conditions[c].name +
+                          " (first seed), one panel per family, the same y axis in each.";
+    if (const std::string note = axis.note("m"); !note.empty()) caption += " " + note;
+    figures.push_back({safeId("error_distance_" + input.datasets[d].name), caption,
+                       panelsOrPlot("Per-frame translation error over distance — " + input.datasets[d].name + ", " +
+                                        input.conditions[c].name,
+                                    std::move(panels))});
   }
   return figures;
 }

@@ -22,13 +22,6 @@ bool isPaperVariant(const std::string& name) {
 }
 bool isInertialVariant(const std::string& name) { return isPaperVariant(name) && name != kVisionOnly; }
 
-std::string safeId(std::string text) {
-  for (char& c : text) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
-  }
-  return text;
-}
-
 /// One row of a per-frame table: a source's errors averaged over the seeds it has.
 struct Row {
   std::string label;

@@ -9,6 +9,7 @@
 
 #include "ssf/report/comparison.h"
 #include "ssf/report/document.h"
+#include "ssf/report/estimator_style.h"
 
 namespace ssf::report::comparison {
 
@@ -29,10 +30,14 @@ class Cells {
   explicit Cells(const ComparisonInput& input);
   /// nullptr when the grid has no such cell (condition not run on that dataset).
   const CellRuns* find(std::size_t dataset, std::size_t condition, std::size_t estimator) const;
-  /// Conditions run on `dataset`, in experiment order.
+  /// Conditions run on `dataset`, in experiment order, sweep points left out (they
+  /// have their own figure and table).
   std::vector<std::size_t> conditionsOf(std::size_t dataset) const;
+  /// The points of sweep `sweep` run on `dataset`, by increasing intensity.
+  std::vector<std::size_t> sweepPointsOf(std::size_t dataset, const std::string& sweep) const;
 
  private:
+  const ComparisonInput* input_;
   std::map<std::tuple<std::size_t, std::size_t, std::size_t>, CellRuns> cells_;
 };
 
@@ -57,6 +62,31 @@ std::vector<Table> perLabelTables(const ComparisonInput& input, const Cells& cel
 std::vector<Table> perFrameTables(const ComparisonInput& input, const Cells& cells);
 std::vector<std::string> perFrameFindings(const ComparisonInput& input, const Cells& cells);
 nlohmann::json perFrameData(const ComparisonInput& input, const Cells& cells);
+
+/// `text` with every character but letters, digits, '_' and '-' replaced by '_' (file ids).
+std::string safeId(std::string text);
+
+/// The fixed line style of each of the input's estimators (estimator_style.h).
+std::vector<LineStyle> stylesOf(const ComparisonInput& input);
+
+/// Sweep names in experiment order.
+std::vector<std::string> sweepNames(const ComparisonInput& input);
+
+/// Families present, in report order (classical, learned, hybrid, other).
+std::vector<std::string> familiesOf(const ComparisonInput& input);
+
+/// Headline (comparison_headline.cpp): the best estimator of each family per dataset x
+/// condition, and one sentence per dataset generated from the numbers.
+Table headlineTable(const ComparisonInput& input, const Cells& cells);
+std::vector<std::string> headlineSentences(const ComparisonInput& input, const Cells& cells);
+
+/// Robustness curves (comparison_sweep.cpp): per sweep and dataset a table of error and
+/// Fail share against intensity, and a figure with one panel per family.
+std::vector<Table> sweepTables(const ComparisonInput& input, const Cells& cells);
+std::vector<Figure> sweepFigures(const ComparisonInput& input, const Cells& cells);
+
+/// Row indices where the family changes from the previous row (LaTeX rules).
+std::vector<std::size_t> familyRules(const std::vector<std::string>& row_families);
 
 std::vector<Figure> trajectoryFigures(const ComparisonInput& input, const Cells& cells);  // Fig. 3
 std::vector<Figure> errorOverDistanceFigures(const ComparisonInput& input, const Cells& cells);

@@ -19,8 +19,10 @@ nlohmann::json dataOf(const ComparisonInput& input) {
     j["datasets"].push_back({{"name", d.name}, {"profile", d.profile}, {"description", d.description}});
   }
   for (const ComparisonCondition& c : input.conditions) {
-    j["conditions"].push_back({{"name", c.name}, {"description", c.description}, {"clean", c.clean},
-                               {"single_kind", c.single_kind}});
+    nlohmann::json condition = {
+        {"name", c.name}, {"description", c.description}, {"clean", c.clean}, {"single_kind", c.single_kind}};
+    if (!c.sweep.empty()) condition["sweep"] = {{"name", c.sweep}, {"intensity", c.intensity}, {"label", c.intensity_label}};
+    j["conditions"].push_back(std::move(condition));
   }
   for (const ComparisonEstimator& e : input.estimators) {
     j["estimators"].push_back({{"label", e.label}, {"family", e.family}});
@@ -108,6 +110,41 @@ Section failures(const ComparisonInput& input, const Cells& cells) {
   return s;
 }
 
+Section headline(const ComparisonInput& input, const Cells& cells) {
+  Section s;
+  s.heading = "Headline";
+  s.paragraphs = comparison::headlineSentences(input, cells);
+  s.tables.push_back(comparison::headlineTable(input, cells));
+  return s;
+}
+
+/// The rows of a table as JSON objects keyed by column (CSV-like, numbers where they are numbers).
+nlohmann::json rowsOf(const Table& table) {
+  nlohmann::json rows = nlohmann::json::array();
+  std::vector<std::string> keys;
+  std::size_t column = 0;
+  for (const ColumnGroup& g : table.column_groups) {
+    for (std::size_t k = 0; k < g.span; ++k, ++column) keys.push_back(g.label.empty() ? table.columns[column] : g.label + " " + table.columns[column]);
+  }
+  for (; column < table.columns.size(); ++column) keys.push_back(table.columns[column]);
+  for (const auto& row : table.rows) {
+    nlohmann::json r;
+    for (std::size_t i = 0; i < row.size(); ++i) r[keys[i]] = row[i].number ? number(*row[i].number) : nlohmann::json(row[i].text);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+Section robustnessCurves(const ComparisonInput& input, const Cells& cells) {
+  Section s;
+  s.heading = "Robustness curves — error against degradation intensity";
+  s.tables = comparison::sweepTables(input, cells);
+  s.figures = comparison::sweepFigures(input, cells);
+  s.paragraphs.push_back("Each sweep runs one degradation (or preset) at increasing rates; a filter that fails "
+                         "abruptly shows as a Fail share jumping to 1, graceful degradation as a slowly rising error.");
+  return s;
+}
+
 }  // namespace
 
 Document buildComparisonReport(const ComparisonInput& input) {
@@ -115,6 +152,8 @@ Document buildComparisonReport(const ComparisonInput& input) {
   Document doc;
   doc.title = input.title;
   doc.paragraphs = input.notes;
+  const Section headline_section = headline(input, cells);
+  doc.sections.push_back(headline_section);
   doc.sections.push_back(overview(input));
 
   Section table1;
@@ -149,6 +188,8 @@ Document buildComparisonReport(const ComparisonInput& input) {
     if (!split.tables.empty()) doc.sections.push_back(std::move(split));
   }
 
+  if (!comparison::sweepNames(input).empty()) doc.sections.push_back(robustnessCurves(input, cells));
+
   Section trajectories;
   trajectories.heading = "Fig. 3 — trajectories per condition";
   trajectories.figures = comparison::trajectoryFigures(input, cells);
@@ -169,6 +210,7 @@ Document buildComparisonReport(const ComparisonInput& input) {
   }
   doc.sections.push_back(std::move(masks));
   doc.data = dataOf(input);
+  doc.data["headline"] = {{"sentences", headline_section.paragraphs}, {"rows", rowsOf(headline_section.tables.front())}};
   if (const nlohmann::json per_frame_data = comparison::perFrameData(input, cells); !per_frame_data.empty()) {
     doc.data["per_frame"] = per_frame_data;
   }

@@ -22,14 +22,14 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+}  // namespace
+
 std::string safeId(std::string text) {
   for (char& c : text) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
   }
   return text;
 }
-
-}  // namespace
 
 std::size_t CellRuns::ok() const {
   std::size_t n = 0;
@@ -68,7 +68,7 @@ std::string CellRuns::reasons() const {
   return out;
 }
 
-Cells::Cells(const ComparisonInput& input) {
+Cells::Cells(const ComparisonInput& input) : input_(&input) {
   for (const ComparisonRun& run : input.runs) cells_[{run.dataset, run.condition, run.estimator}].runs.push_back(&run);
 }
 
@@ -80,9 +80,52 @@ const CellRuns* Cells::find(std::size_t dataset, std::size_t condition, std::siz
 std::vector<std::size_t> Cells::conditionsOf(std::size_t dataset) const {
   std::set<std::size_t> found;
   for (const auto& [key, cell] : cells_) {
-    if (std::get<0>(key) == dataset) found.insert(std::get<1>(key));
+    const std::size_t c = std::get<1>(key);
+    if (std::get<0>(key) == dataset && input_->conditions[c].sweep.empty()) found.insert(c);
   }
   return {found.begin(), found.end()};
+}
+
+std::vector<std::size_t> Cells::sweepPointsOf(std::size_t dataset, const std::string& sweep) const {
+  std::set<std::size_t> found;
+  for (const auto& [key, cell] : cells_) {
+    const std::size_t c = std::get<1>(key);
+    if (std::get<0>(key) == dataset && input_->conditions[c].sweep == sweep) found.insert(c);
+  }
+  std::vector<std::size_t> points(found.begin(), found.end());
+  std::stable_sort(points.begin(), points.end(), [this](std::size_t a, std::size_t b) {
+    return input_->conditions[a].intensity < input_->conditions[b].intensity;
+  });
+  return points;
+}
+
+std::vector<std::string> sweepNames(const ComparisonInput& input) {
+  std::vector<std::string> names;
+  for (const ComparisonCondition& c : input.conditions) {
+    if (!c.sweep.empty() && std::find(names.begin(), names.end(), c.sweep) == names.end()) names.push_back(c.sweep);
+  }
+  return names;
+}
+
+std::vector<std::string> familiesOf(const ComparisonInput& input) {
+  std::vector<std::string> out;
+  for (const char* family : {"classical", "learned", "hybrid", "other"}) {
+    for (const ComparisonEstimator& e : input.estimators) {
+      if (e.family == family) {
+        out.push_back(family);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<std::size_t> familyRules(const std::vector<std::string>& row_families) {
+  std::vector<std::size_t> rules;
+  for (std::size_t i = 1; i < row_families.size(); ++i) {
+    if (row_families[i] != row_families[i - 1]) rules.push_back(i);
+  }
+  return rules;
 }
 
 namespace {
@@ -117,6 +160,59 @@ std::size_t conditionIndex(const ComparisonInput& input, const std::string& name
   return static_cast<std::size_t>(-1);
 }
 
+namespace {
+
+std::vector<std::size_t> rulesOf(const ComparisonInput& input) {
+  std::vector<std::string> families;
+  for (const ComparisonEstimator& e : input.estimators) families.push_back(e.family);
+  return familyRules(families);
+}
+
+/// Table 1a: each degradation alone, t and r under one header per condition.
+Table perKindPaperTable(const ComparisonInput& input, const Cells& cells, std::size_t d,
+                        const std::vector<std::size_t>& columns) {
+  Table t;
+  t.id = safeId("table1_" + input.datasets[d].name + "_paper");
+  t.title = "Table 1 — each degradation alone, " + input.datasets[d].name + ": per-frame relative error";
+  t.columns = {"estimator"};
+  t.column_groups = {{"", 1}};
+  for (std::size_t c : columns) {
+    t.columns.insert(t.columns.end(), {"t [m]", "r [deg]"});
+    t.column_groups.push_back({input.conditions[c].name, 2});
+  }
+  for (std::size_t e = 0; e < input.estimators.size(); ++e) {
+    std::vector<Cell> row = {input.estimators[e].label};
+    for (std::size_t c : columns) {
+      row.push_back(valueCell(cells.find(d, c, e), &ComparisonRun::t_mae_m, 4));
+      row.push_back(valueCell(cells.find(d, c, e), &ComparisonRun::r_mae_deg, 3));
+    }
+    t.rows.push_back(std::move(row));
+  }
+  t.rule_before_rows = rulesOf(input);
+  t.note = "Mean absolute per-frame relative translation error [m] and rotation error [deg] (the paper's metric), "
+           "averaged over seeds. Fail: no seed produced a usable trajectory (see Failures).";
+  return t;
+}
+
+Table perKindAteTable(const ComparisonInput& input, const Cells& cells, std::size_t d,
+                      const std::vector<std::size_t>& columns) {
+  Table t;
+  t.id = safeId("table1_" + input.datasets[d].name + "_ate");
+  t.title = "Table 1b — each degradation alone, " + input.datasets[d].name + ": ATE RMSE [m]";
+  t.columns = {"estimator"};
+  for (std::size_t c : columns) t.columns.push_back(input.conditions[c].name);
+  for (std::size_t e = 0; e < input.estimators.size(); ++e) {
+    std::vector<Cell> row = {input.estimators[e].label};
+    for (std::size_t c : columns) row.push_back(valueCell(cells.find(d, c, e), &ComparisonRun::ate_rmse_m, 4));
+    t.rows.push_back(std::move(row));
+  }
+  t.rule_before_rows = rulesOf(input);
+  t.note = "ATE RMSE [m] after alignment, averaged over seeds.";
+  return t;
+}
+
+}  // namespace
+
 std::vector<Table> perKindTables(const ComparisonInput& input, const Cells& cells) {
   std::vector<Table> tables;
   for (std::size_t d = 0; d < input.datasets.size(); ++d) {
@@ -128,25 +224,8 @@ std::vector<Table> perKindTables(const ComparisonInput& input, const Cells& cell
       has_kind = has_kind || input.conditions[c].single_kind;
     }
     if (!has_kind) continue;
-    for (int metric = 0; metric < 2; ++metric) {
-      Table t;
-      t.id = safeId("table1_" + input.datasets[d].name + (metric == 0 ? "_paper" : "_ate"));
-      t.title = std::string("Table 1") + (metric == 0 ? "" : "b") + " — each degradation alone, " +
-                input.datasets[d].name + (metric == 0 ? ": per-frame relative error t [m] / r [deg]" : ": ATE RMSE [m]");
-      t.columns = {"estimator"};
-      for (std::size_t c : columns) t.columns.push_back(input.conditions[c].name);
-      for (std::size_t e = 0; e < input.estimators.size(); ++e) {
-        std::vector<Cell> row = {input.estimators[e].label};
-        for (std::size_t c : columns) {
-          row.push_back(metric == 0 ? paperCell(cells.find(d, c, e)) : valueCell(cells.find(d, c, e), &ComparisonRun::ate_rmse_m, 4));
-        }
-        t.rows.push_back(std::move(row));
-      }
-      t.note = metric == 0 ? "Mean absolute per-frame relative translation error [m] / rotation error [deg] (the paper's "
-                             "metric), averaged over seeds. Fail: no seed produced a usable trajectory (see Failures)."
-                           : "ATE RMSE [m] after alignment, averaged over seeds.";
-      tables.push_back(std::move(t));
-    }
+    tables.push_back(perKindPaperTable(input, cells, d, columns));
+    tables.push_back(perKindAteTable(input, cells, d, columns));
   }
   return tables;
 }
@@ -163,9 +242,10 @@ std::vector<Table> perProfileTables(const ComparisonInput& input, const Cells& c
     t.id = safeId("table2_" + input.datasets[d].name);
     t.title = "Tables 2–4 — " + input.datasets[d].name + " (" + input.datasets[d].profile + " profile)";
     t.columns = {"estimator"};
+    t.column_groups = {{"", 1}};
     for (std::size_t c : columns) {
-      const std::string& n = input.conditions[c].name;
-      t.columns.insert(t.columns.end(), {n + " t [m]", n + " r [deg]", n + " ATE [m]"});
+      t.columns.insert(t.columns.end(), {"t [m]", "r [deg]", "ATE [m]"});
+      t.column_groups.push_back({input.conditions[c].name, 3});
     }
     for (std::size_t e = 0; e < input.estimators.size(); ++e) {
       std::vector<Cell> row = {input.estimators[e].label};
@@ -177,6 +257,7 @@ std::vector<Table> perProfileTables(const ComparisonInput& input, const Cells& c
       }
       t.rows.push_back(std::move(row));
     }
+    t.rule_before_rows = rulesOf(input);
     t.note = "t, r: mean absolute per-frame relative translation [m] and rotation [deg] error (paper metric); "
              "ATE: RMSE after alignment [m]. Averaged over seeds.";
     tables.push_back(std::move(t));
@@ -187,7 +268,7 @@ std::vector<Table> perProfileTables(const ComparisonInput& input, const Cells& c
 Table familyTable(const ComparisonInput& input, const Cells& cells) {
   std::size_t normal = static_cast<std::size_t>(-1);
   for (std::size_t c = 0; c < input.conditions.size(); ++c) {
-    if (input.conditions[c].clean) {
+    if (input.conditions[c].clean && input.conditions[c].sweep.empty()) {
       normal = c;
       break;
     }
@@ -197,11 +278,14 @@ Table familyTable(const ComparisonInput& input, const Cells& cells) {
   t.title = "Table 5 — classical vs learned vs hybrid" +
             (normal < input.conditions.size() ? " (" + input.conditions[normal].name + ")" : std::string());
   t.columns = {"estimator", "family"};
+  t.column_groups = {{"", 2}};
   for (const ComparisonDataset& d : input.datasets) {
-    t.columns.insert(t.columns.end(), {d.name + " t / r", d.name + " ATE [m]", d.name + " t_rel [%]", d.name + " r_rel [deg/100m]"});
+    t.columns.insert(t.columns.end(), {"t / r", "ATE [m]", "t_rel [%]", "r_rel [deg/100m]"});
+    t.column_groups.push_back({d.name, 4});
   }
   // Families in a fixed order so classical and learned rows sit together.
-  for (const char* family : {"classical", "learned", "hybrid", "other"}) {
+  std::vector<std::string> row_families;
+  for (const std::string& family : familiesOf(input)) {
     for (std::size_t e = 0; e < input.estimators.size(); ++e) {
       if (input.estimators[e].family != family) continue;
       std::vector<Cell> row = {input.estimators[e].label, input.estimators[e].family};
@@ -213,8 +297,10 @@ Table familyTable(const ComparisonInput& input, const Cells& cells) {
         row.push_back(valueCell(cell, &ComparisonRun::r_rel_deg_per_100m, 3));
       }
       t.rows.push_back(std::move(row));
+      row_families.push_back(family);
     }
   }
+  t.rule_before_rows = familyRules(row_families);
   t.note = "t / r: per-frame relative error [m] / [deg]. t_rel, r_rel: KITTI odometry metric over the experiment's "
            "segment lengths (n/a when the path is shorter than the shortest segment).";
   return t;

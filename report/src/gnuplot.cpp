@@ -106,7 +106,63 @@ void writeText(const fs::path& path, const std::string& text) {
   if (!out) throw std::runtime_error("gnuplot: cannot write " + path.string());
 }
 
-std::string seriesFile(std::size_t i) { return "series_" + std::to_string(i) + ".dat"; }
+std::string seriesFile(std::size_t panel, std::size_t i) {
+  return "series_" + std::to_string(panel) + "_" + std::to_string(i) + ".dat";
+}
+
+std::string range(const AxisRange& r) {
+  return r ? "[" + number(r->first) + ":" + number(r->second) + "]" : std::string("[*:*]");
+}
+
+/// One series' plot clause: file, style, colour, title.
+std::string seriesItem(const Series& s, const fs::path& data_file) {
+  const int dash = s.dash_type > 0 ? s.dash_type : s.style == Series::Style::kDashed ? 2 : 1;
+  const double width = s.line_width > 0.0 ? s.line_width : 2.0;
+  std::string item = quotePath(data_file) + " using 1:2";
+  if (s.style == Series::Style::kPoints) {
+    item += " with points pt " + std::to_string(s.point_type > 0 ? s.point_type : 7) + " ps 0.6";
+  } else if (s.point_type > 0) {
+    // A marker every ~tenth point tells lines apart without colour vision.
+    const std::size_t every = std::max<std::size_t>(1, s.x.size() / 10);
+    item += " with linespoints lw " + number(width) + " dt " + std::to_string(dash) + " pt " +
+            std::to_string(s.point_type) + " ps 1.1 pi " + std::to_string(every);
+  } else {
+    item += " with lines lw " + number(width) + " dt " + std::to_string(dash);
+  }
+  if (!s.color.empty()) item += " lc rgb " + quote(s.color);
+  return item + " title " + quote(s.name);
+}
+
+/// Settings and the plot command of one line plot (a whole figure or one panel); every
+/// setting a previous panel may have changed is set again.
+void writeLinePlot(std::ostream& gp, const LinePlot& line, const fs::path& work_dir, std::size_t panel) {
+  gp << "set title " << quote(line.title) << "\n";
+  gp << "set xlabel " << quote(line.x_label) << "\n";
+  gp << "set ylabel " << quote(line.y_label) << "\n";
+  gp << (line.key ? "set key below horizontal box\n" : "unset key\n");
+  gp << (line.equal_axes ? "set size ratio -1\n" : "set size noratio\n");
+  gp << "set xrange " << range(line.x_range) << "\nset yrange " << range(line.y_range) << "\n";
+  std::vector<std::string> items;
+  for (std::size_t i = 0; i < line.series.size(); ++i) {
+    if (!line.series[i].x.empty()) items.push_back(seriesItem(line.series[i], work_dir / seriesFile(panel, i)));
+  }
+  if (items.empty()) {
+    gp << "set label 1 \"no data\" at graph 0.5,0.5 center\nplot [0:1][0:1] NaN notitle\nunset label 1\n";
+    return;
+  }
+  gp << "plot ";
+  for (std::size_t i = 0; i < items.size(); ++i) gp << (i ? ", \\\n     " : "") << items[i];
+  gp << "\n";
+}
+
+void writeSeriesData(const LinePlot& line, const fs::path& work_dir, std::size_t panel) {
+  for (std::size_t i = 0; i < line.series.size(); ++i) {
+    const Series& s = line.series[i];
+    std::ostringstream data;
+    for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) data << number(s.x[k]) << " " << number(s.y[k]) << "\n";
+    writeText(work_dir / seriesFile(panel, i), data.str());
+  }
+}
 
 }  // namespace
 
@@ -135,39 +191,30 @@ GnuplotRenderer::GnuplotRenderer(GnuplotOptions options) : options_(std::move(op
 }
 
 std::string GnuplotRenderer::script(const Plot& plot, const fs::path& png_path, const fs::path& work_dir) const {
+  int width = options_.width_px, height = options_.height_px;
+  const auto* panels = std::get_if<PanelPlot>(&plot);
+  if (panels != nullptr) {
+    const std::size_t columns = std::max<std::size_t>(1, std::min(panels->columns, panels->panels.size()));
+    const std::size_t rows = (panels->panels.size() + columns - 1) / columns;
+    width = static_cast<int>(columns) * options_.panel_width_px;
+    height = static_cast<int>(std::max<std::size_t>(1, rows)) * options_.panel_height_px;
+  }
   std::ostringstream gp;
-  gp << "set terminal " << (terminal_.empty() ? std::string("pngcairo") : terminal_) << " size " << options_.width_px
-     << "," << options_.height_px << " font \"sans," << options_.font_size_pt << "\" noenhanced\n";
+  gp << "set terminal " << (terminal_.empty() ? std::string("pngcairo") : terminal_) << " size " << width << ","
+     << height << " font \"sans," << options_.font_size_pt << "\" noenhanced\n";
   gp << "set output " << quotePath(png_path) << "\n";
   gp << "set datafile missing \"NaN\"\n";
   gp << "set grid\n";
   if (const auto* line = std::get_if<LinePlot>(&plot)) {
-    gp << "set title " << quote(line->title) << "\n";
-    gp << "set xlabel " << quote(line->x_label) << "\n";
-    gp << "set ylabel " << quote(line->y_label) << "\n";
-    gp << "set key below horizontal box\n";
-    if (line->equal_axes) gp << "set size ratio -1\n";
-    std::vector<std::string> items;
-    for (std::size_t i = 0; i < line->series.size(); ++i) {
-      const Series& s = line->series[i];
-      if (s.x.empty()) continue;
-      std::string item = quotePath(work_dir / seriesFile(i)) + " using 1:2";
-      switch (s.style) {
-        case Series::Style::kLine: item += " with lines lw 2"; break;
-        case Series::Style::kDashed: item += " with lines lw 2 dt 2"; break;
-        case Series::Style::kPoints: item += " with points pt 7 ps 0.6"; break;
-      }
-      if (!s.color.empty()) item += " lc rgb " + quote(s.color);
-      item += " title " + quote(s.name);
-      items.push_back(item);
-    }
-    if (items.empty()) {
-      gp << "set label 1 \"no data\" at graph 0.5,0.5 center\nplot [0:1][0:1] NaN notitle\n";
-    } else {
-      gp << "plot ";
-      for (std::size_t i = 0; i < items.size(); ++i) gp << (i ? ", \\\n     " : "") << items[i];
-      gp << "\n";
-    }
+    writeLinePlot(gp, *line, work_dir, 0);
+    return gp.str();
+  }
+  if (panels != nullptr) {
+    const std::size_t columns = std::max<std::size_t>(1, std::min(panels->columns, panels->panels.size()));
+    const std::size_t rows = std::max<std::size_t>(1, (panels->panels.size() + columns - 1) / columns);
+    gp << "set multiplot layout " << rows << "," << columns << " title " << quote(panels->title) << "\n";
+    for (std::size_t p = 0; p < panels->panels.size(); ++p) writeLinePlot(gp, panels->panels[p], work_dir, p);
+    gp << "unset multiplot\n";
     return gp.str();
   }
   const auto& bars = std::get<BarChart>(plot);
@@ -199,12 +246,9 @@ void GnuplotRenderer::render(const Plot& plot, const fs::path& png_path, const f
   if (!available()) throw std::runtime_error(reason_);
   fs::create_directories(work_dir);
   if (const auto* line = std::get_if<LinePlot>(&plot)) {
-    for (std::size_t i = 0; i < line->series.size(); ++i) {
-      const Series& s = line->series[i];
-      std::ostringstream data;
-      for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) data << number(s.x[k]) << " " << number(s.y[k]) << "\n";
-      writeText(work_dir / seriesFile(i), data.str());
-    }
+    writeSeriesData(*line, work_dir, 0);
+  } else if (const auto* panels = std::get_if<PanelPlot>(&plot)) {
+    for (std::size_t p = 0; p < panels->panels.size(); ++p) writeSeriesData(panels->panels[p], work_dir, p);
   } else {
     const auto& bars = std::get<BarChart>(plot);
     std::ostringstream data;

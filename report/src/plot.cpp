@@ -34,6 +34,17 @@ std::string plotDataCsv(const Plot& plot) {
     }
     return out.str();
   }
+  if (const auto* panels = std::get_if<PanelPlot>(&plot)) {
+    out << "panel,series,x,y\n";
+    for (const LinePlot& panel : panels->panels) {
+      for (const auto& s : panel.series) {
+        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+          out << quoted(panel.title) << "," << quoted(s.name) << "," << number(s.x[i]) << "," << number(s.y[i]) << "\n";
+        }
+      }
+    }
+    return out.str();
+  }
   const auto& bars = std::get<BarChart>(plot);
   out << "category";
   for (const auto& g : bars.groups) out << "," << quoted(g.name);

@@ -1,5 +1,6 @@
 #include "ssf/report/table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -15,6 +16,36 @@ void checkShape(const Table& table) {
                                   " cells for " + std::to_string(table.columns.size()) + " columns");
     }
   }
+  if (table.column_groups.empty()) return;
+  std::size_t spanned = 0;
+  for (const auto& group : table.column_groups) {
+    if (group.span == 0) throw std::invalid_argument("table '" + table.title + "': a column group spans no column");
+    spanned += group.span;
+  }
+  if (spanned != table.columns.size()) {
+    throw std::invalid_argument("table '" + table.title + "': the column groups span " + std::to_string(spanned) +
+                                " columns of " + std::to_string(table.columns.size()));
+  }
+}
+
+// Column names for formats with a single header row: "<group> <column>".
+std::vector<std::string> flatColumnNames(const Table& table) {
+  std::vector<std::string> names = table.columns;
+  std::size_t first = 0;
+  for (const auto& group : table.column_groups) {
+    if (!group.label.empty()) {
+      for (std::size_t i = first; i < first + group.span; ++i) names[i] = group.label + " " + names[i];
+    }
+    first += group.span;
+  }
+  return names;
+}
+
+// A rule before row 0 would double the header's rule and one past the last row has nothing to
+// separate: both draw nothing.
+bool ruleBefore(const Table& table, std::size_t row) {
+  return row > 0 && row < table.rows.size() &&
+         std::find(table.rule_before_rows.begin(), table.rule_before_rows.end(), row) != table.rule_before_rows.end();
 }
 
 std::string escapeMarkdownCell(const std::string& text) {
@@ -25,6 +56,76 @@ std::string escapeMarkdownCell(const std::string& text) {
     else out += c;
   }
   return out;
+}
+
+// The ten specials, plus <, > and | which the default (OT1) fonts print as other glyphs.
+// Bytes >= 0x80 (UTF-8) pass through: LaTeX reads UTF-8 input by default.
+std::string escapeLatex(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '\\': out += "\\textbackslash{}"; break;
+      case '~': out += "\\textasciitilde{}"; break;
+      case '^': out += "\\textasciicircum{}"; break;
+      case '<': out += "\\textless{}"; break;
+      case '>': out += "\\textgreater{}"; break;
+      case '|': out += "\\textbar{}"; break;
+      case '&': case '%': case '$': case '#': case '_': case '{': case '}':
+        out += '\\';
+        out += c;
+        break;
+      case '\n': out += ' '; break;  // a blank line would end the paragraph inside a cell
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string joinLatexRow(const std::vector<std::string>& cells) {
+  std::string out;
+  for (std::size_t i = 0; i < cells.size(); ++i) out += (i ? " & " : "") + cells[i];
+  // The previous row's \\ (or a rule) would read a leading '[' or '*' as its own argument.
+  if (!out.empty() && (out[0] == '[' || out[0] == '*')) out = "{}" + out;
+  return out + " \\\\\n";
+}
+
+// The upper header row and a \cmidrule under every labelled group.
+std::string latexGroupHeader(const Table& table) {
+  std::vector<std::string> cells;
+  std::string rules;
+  std::size_t first = 1;  // LaTeX counts columns from 1
+  for (const auto& group : table.column_groups) {
+    if (group.label.empty()) {
+      cells.insert(cells.end(), group.span, "");
+    } else {
+      cells.push_back("\\multicolumn{" + std::to_string(group.span) + "}{c}{" + escapeLatex(group.label) + "}");
+      rules += "\\cmidrule(lr){" + std::to_string(first) + "-" + std::to_string(first + group.span - 1) + "}";
+    }
+    first += group.span;
+  }
+  return joinLatexRow(cells) + (rules.empty() ? "" : rules + "\n");
+}
+
+std::string latexBody(const Table& table) {
+  std::string out;
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    if (ruleBefore(table, r)) out += "\\midrule\n";
+    std::vector<std::string> cells;
+    for (const auto& cell : table.rows[r]) cells.push_back(escapeLatex(cell.text));
+    out += joinLatexRow(cells);
+  }
+  return out;
+}
+
+std::string htmlGroupHeader(const Table& table) {
+  std::string out = "<tr>";
+  for (const auto& group : table.column_groups) {
+    out += "<th class=\"group\"";
+    if (group.span > 1) out += " colspan=\"" + std::to_string(group.span) + "\"";
+    out += ">" + escapeHtml(group.label) + "</th>";
+  }
+  return out + "</tr>\n";
 }
 
 std::string csvField(const std::string& text) {
@@ -82,7 +183,7 @@ std::string toMarkdown(const Table& table) {
   std::ostringstream out;
   if (!table.title.empty()) out << "**" << table.title << "**\n\n";
   out << "|";
-  for (const auto& c : table.columns) out << " " << escapeMarkdownCell(c) << " |";
+  for (const auto& c : flatColumnNames(table)) out << " " << escapeMarkdownCell(c) << " |";
   out << "\n|";
   for (std::size_t i = 0; i < table.columns.size(); ++i) out << (i == 0 ? " --- |" : " ---: |");
   out << "\n";
@@ -98,13 +199,18 @@ std::string toMarkdown(const Table& table) {
 std::string toHtml(const Table& table) {
   checkShape(table);
   std::ostringstream out;
-  out << "<table>\n";
+  out << "<table";
+  if (!table.id.empty()) out << " id=\"table-" << escapeHtml(table.id) << "\"";
+  out << ">\n";
   if (!table.title.empty()) out << "<caption>" << escapeHtml(table.title) << "</caption>\n";
-  out << "<thead><tr>";
+  out << "<thead>";
+  if (!table.column_groups.empty()) out << htmlGroupHeader(table);
+  out << "<tr>";
   for (const auto& c : table.columns) out << "<th>" << escapeHtml(c) << "</th>";
   out << "</tr></thead>\n<tbody>\n";
-  for (const auto& row : table.rows) {
-    out << "<tr>";
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    const auto& row = table.rows[r];
+    out << (ruleBefore(table, r) ? "<tr class=\"group-start\">" : "<tr>");
     for (std::size_t i = 0; i < row.size(); ++i) out << (i == 0 ? "<td>" : "<td class=\"num\">") << escapeHtml(row[i].text) << "</td>";
     out << "</tr>\n";
   }
@@ -113,10 +219,26 @@ std::string toHtml(const Table& table) {
   return out.str();
 }
 
+std::string toLatex(const Table& table) {
+  checkShape(table);
+  std::string out = "\\begin{table}[htbp]\n\\centering\n";
+  if (!table.title.empty()) out += "\\caption{" + escapeLatex(table.title) + "}\n";
+  if (!table.id.empty()) out += "\\label{tab:" + table.id + "}\n";
+  out += "\\begin{tabular}{" + std::string(table.columns.empty() ? 0 : 1, 'l') +
+         std::string(table.columns.empty() ? 0 : table.columns.size() - 1, 'r') + "}\n\\toprule\n";
+  if (!table.column_groups.empty()) out += latexGroupHeader(table);
+  std::vector<std::string> names;
+  for (const auto& c : table.columns) names.push_back(escapeLatex(c));
+  out += joinLatexRow(names) + "\\midrule\n" + latexBody(table) + "\\bottomrule\n\\end{tabular}\n";
+  if (!table.note.empty()) out += "\\par\\smallskip{\\footnotesize " + escapeLatex(table.note) + "\\par}\n";
+  return out + "\\end{table}\n";
+}
+
 std::string toCsv(const Table& table) {
   checkShape(table);
   std::ostringstream out;
-  for (std::size_t i = 0; i < table.columns.size(); ++i) out << (i ? "," : "") << csvField(table.columns[i]);
+  const std::vector<std::string> names = flatColumnNames(table);
+  for (std::size_t i = 0; i < names.size(); ++i) out << (i ? "," : "") << csvField(names[i]);
   out << "\n";
   for (const auto& row : table.rows) {
     for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << csvCell(row[i]);

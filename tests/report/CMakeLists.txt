@@ -15,3 +15,9 @@ ssf_add_gtest(NAME report_frame_table_test
   SOURCES comparison_frame_table_test.cpp
   LINK ssf::report
   LABELS report unit)
+
+# Headline, robustness curves, estimator styles, robust axes and the speed table.
+ssf_add_gtest(NAME report_headline_test
+  SOURCES comparison_headline_test.cpp
+  LINK ssf::report
+  LABELS report unit)

@@ -76,13 +76,21 @@ TEST(ComparisonReport, Table1AveragesSeedsAndMarksFail) {
   const Document doc = buildComparisonReport(sampleInput());
   const Table* t = findTable(doc, "table1_car_paper");
   ASSERT_NE(t, nullptr);
-  // Columns: the clean condition and the single-kind ones, not `all`.
-  EXPECT_EQ(t->columns, (std::vector<std::string>{"estimator", "normal", "occlusion"}));
+  // Columns: t and r under the clean condition and the single-kind ones, not `all`.
+  EXPECT_EQ(t->columns, (std::vector<std::string>{"estimator", "t [m]", "r [deg]", "t [m]", "r [deg]"}));
+  ASSERT_EQ(t->column_groups.size(), 3u);
+  EXPECT_EQ(t->column_groups[1].label, "normal");
+  EXPECT_EQ(t->column_groups[2].label, "occlusion");
+  EXPECT_EQ(t->column_groups[2].span, 2u);
   ASSERT_EQ(t->rows.size(), 2u);
   EXPECT_EQ(t->rows[0][0].text, "neural-soft");
-  EXPECT_EQ(t->rows[0][1].text, "0.0100 / 0.100");
-  EXPECT_EQ(t->rows[0][2].text, "Fail");                // both seeds failed
-  EXPECT_EQ(t->rows[1][2].text, "0.0120 / 0.120");      // mean of 0.011 and 0.013
+  EXPECT_EQ(t->rows[0][1].text, "0.0100");
+  EXPECT_EQ(t->rows[0][2].text, "0.100");
+  EXPECT_EQ(t->rows[0][3].text, "Fail");                // both seeds failed
+  EXPECT_EQ(t->rows[1][3].text, "0.0120");              // mean of 0.011 and 0.013
+  EXPECT_EQ(t->rows[1][4].text, "0.120");
+  // learned then classical: a rule between the families.
+  EXPECT_EQ(t->rule_before_rows, (std::vector<std::size_t>{1}));
   // No Table 1 for the MAV: it ran no single-kind condition.
   EXPECT_EQ(findTable(doc, "table1_mav_paper"), nullptr);
   const Table* ate = findTable(doc, "table1_car_ate");
@@ -95,7 +103,10 @@ TEST(ComparisonReport, PerProfileTablesCountPartialFailures) {
   const Document doc = buildComparisonReport(sampleInput());
   const Table* car = findTable(doc, "table2_car");
   ASSERT_NE(car, nullptr);
-  const std::size_t all_t = column(*car, "all t [m]");
+  // Conditions are column groups over t / r / ATE; flattened names keep "all t [m]".
+  ASSERT_EQ(car->column_groups.size(), 3u);
+  EXPECT_EQ(car->column_groups[2].label, "all");
+  const std::size_t all_t = 4;  // estimator, normal t / r / ATE, then all t
   // neural-soft: mean over both seeds; msckf: seed 2 failed -> seed 1 alone, flagged.
   EXPECT_DOUBLE_EQ(*car->rows[0][all_t].number, 0.04);
   EXPECT_EQ(car->rows[1][all_t].text, "0.0400 (1/2 Fail)");
@@ -110,7 +121,7 @@ TEST(ComparisonReport, FamiliesAndFailuresUnderAll) {
   EXPECT_EQ(t5->rows[0][0].text, "msckf");  // classical rows first
   EXPECT_EQ(t5->rows[0][1].text, "classical");
   EXPECT_EQ(t5->rows[1][1].text, "learned");
-  EXPECT_EQ(t5->rows[0][column(*t5, "car t_rel [%]")].text, "n/a");
+  EXPECT_EQ(t5->rows[0][column(*t5, "t_rel [%]")].text, "n/a");
 
   const Table* failures = findTable(doc, "failures");
   ASSERT_NE(failures, nullptr);

@@ -1,13 +1,15 @@
 # `ssf compare` end to end as processes (cmake -P) on config/experiments/quick.yaml.
 # Arguments: -DSSF=<ssf binary> -DWORK=<folder> -DEXPERIMENT=<quick.yaml> -DCASE=<case>
 #   [-DCHROMIUM=<chromium executable>]
-#   quick       first run: every run executed (none cached), report with tables and
-#               embedded figures, the unregistered estimator is a Fail row with its reason
+#   quick       first run: every run executed (none cached), report with tables (CSV and
+#               LaTeX) and linked figures, the unregistered estimator is a Fail row with its reason
 #   rerun       same command again: every run comes from the cache and the report is
 #               byte-identical; then --fresh recomputes everything: still identical
 #               (the estimators are deterministic and timings stay out of the report)
 #   bad_yaml    a broken experiment exits 2 naming file, line and key
-#   screenshot  headless Chromium renders report.html to a PNG (skipped without chromium)
+#   screenshot  headless Chromium renders report.html to a PNG, and in a copy of the page a
+#               script checks that every <img> loaded and the headline table is there
+#               (skipped without chromium)
 cmake_minimum_required(VERSION 3.19)  # string(JSON)
 
 function(run_ok)
@@ -34,7 +36,7 @@ endfunction()
 
 # Every deterministic output of the report: pages, data and table CSVs.
 function(snapshot dir out_var)
-  file(GLOB tables RELATIVE "${dir}" "${dir}/tables/*.csv")
+  file(GLOB tables RELATIVE "${dir}" "${dir}/tables/*.csv" "${dir}/tables/*.tex")
   list(SORT tables)
   set(hashes "")
   foreach(f report.md report.json ${tables})
@@ -45,8 +47,10 @@ function(snapshot dir out_var)
 endfunction()
 
 set(out "${WORK}/quick")
-# car: normal x 1 + all x 2 seeds + missing_image x 2 seeds; mav: normal + all x 2; 3 estimators.
-set(expected_runs 24)
+# car: normal x 1 + all x 2 seeds + missing_image x 2 seeds + the missing_rate sweep (rate 0 x 1,
+# 0.2 and 0.4 x 2 seeds; rate 0 and 0.2 share the normal and missing_image runs); mav: normal
+# + all x 2; 3 estimators.
+set(expected_runs 39)
 
 if(CASE STREQUAL "quick")
   file(REMOVE_RECURSE "${WORK}")
@@ -60,7 +64,7 @@ if(CASE STREQUAL "quick")
   # neural-soft exists only in libtorch builds; elsewhere it must be a Fail row saying so.
   execute_process(COMMAND "${SSF}" run --help OUTPUT_VARIABLE help)
   string(FIND "${help}" "neural-soft" have_neural)
-  set(needles "<table" "Table 1" "Tables 2" "Table 5" "src=\"data:image/png;base64,")
+  set(needles "<table" "Table 1" "Tables 2" "Table 5" "src=\"figures/")
   if(have_neural EQUAL -1)
     list(APPEND needles "Failed runs" "not built: 'neural-soft' is not registered")
   endif()
@@ -68,6 +72,19 @@ if(CASE STREQUAL "quick")
     expect_contains("${out}/report.html" "${needle}")
   endforeach()
   expect_contains("${out}/report.md" "| msckf |")
+  # The page links its PNGs (WriteOptions::self_contained is off) and every table has its .tex.
+  file(READ "${out}/report.html" html)
+  string(FIND "${html}" "data:image/png;base64," embedded)
+  if(NOT embedded EQUAL -1)
+    message(FATAL_ERROR "report.html embeds PNGs; it should link figures/<id>.png")
+  endif()
+  file(GLOB table_csv "${out}/tables/*.csv")
+  file(GLOB table_tex "${out}/tables/*.tex")
+  list(LENGTH table_csv n_csv)
+  list(LENGTH table_tex n_tex)
+  if(n_csv EQUAL 0 OR NOT n_csv EQUAL n_tex)
+    message(FATAL_ERROR "tables/ has ${n_csv} CSV and ${n_tex} LaTeX files (want one .tex per .csv)")
+  endif()
   # Every trajectory figure (2 datasets: 3 + 2 conditions) and the error-over-distance ones.
   file(GLOB pngs "${out}/figures/*.png")
   list(LENGTH pngs n_png)
@@ -153,8 +170,10 @@ elseif(CASE STREQUAL "screenshot")
   set(png "${WORK}/report_screenshot.png")
   file(REMOVE "${png}")
   # As root Chromium needs --no-sandbox; a private profile keeps runs independent.
+  # The virtual time budget lets the linked PNGs load before the shot.
   execute_process(COMMAND "${CHROMIUM}" --headless --no-sandbox --disable-gpu --hide-scrollbars
                           --user-data-dir=${WORK}/chromium-profile --screenshot=${png} --window-size=1280,2000
+                          --virtual-time-budget=10000
                           "file://${out}/report.html"
                   RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e TIMEOUT 120)
   if(NOT EXISTS "${png}")
@@ -167,14 +186,58 @@ elseif(CASE STREQUAL "screenshot")
     message(FATAL_ERROR "screenshot ${png} is not a non-trivial PNG (${bytes} bytes, magic ${magic})")
   endif()
   file(READ "${out}/report.html" html)
-  string(REGEX MATCHALL "<img [^>]*src=\"data:image/png;base64," imgs "${html}")
-  string(REGEX MATCHALL "<table" tables "${html}")
+  # Linked PNGs (figures/, machine/figures/); data URIs do not count. A ';' in a caption would
+  # split a match in two list elements: count on a copy without them.
+  string(REPLACE ";" "," html_no_semicolons "${html}")
+  string(REGEX MATCHALL "<img [^>]*src=\"[^\"]+\\.png\"" imgs "${html_no_semicolons}")
+  string(REGEX MATCHALL "<table" tables "${html_no_semicolons}")
   list(LENGTH imgs n_img)
   list(LENGTH tables n_tables)
   if(n_img LESS 7 OR n_tables LESS 6)
-    message(FATAL_ERROR "report.html has ${n_img} embedded images and ${n_tables} tables")
+    message(FATAL_ERROR "report.html has ${n_img} linked images and ${n_tables} tables")
   endif()
   message(STATUS "screenshot ${png}: ${bytes} bytes; page has ${n_tables} tables, ${n_img} images")
+
+  # A real browser loads every linked PNG: a copy of the page beside it (so figures/ resolves)
+  # runs a script on load that writes what it found into the DOM, which Chromium dumps.
+  set(script [=[<script>
+window.onload = function () {
+  var images = document.images, loaded = 0;
+  for (var i = 0; i < images.length; ++i) {
+    if (images[i].complete && images[i].naturalWidth > 0) ++loaded;
+  }
+  var check = document.createElement('pre');
+  check.id = 'ssf-browser-check';
+  check.textContent = 'images=' + images.length + ' loaded=' + loaded +
+                      ' headline=' + (document.getElementById('table-headline') ? 1 : 0);
+  document.body.appendChild(check);
+};
+</script>
+]=])
+  string(FIND "${html}" "</body>" body_end)
+  if(body_end EQUAL -1)
+    message(FATAL_ERROR "report.html has no </body>")
+  endif()
+  set(check_page "${out}/report_browser_check.html")
+  string(REPLACE "</body>" "${script}</body>" checked_html "${html}")
+  file(WRITE "${check_page}" "${checked_html}")
+  execute_process(COMMAND "${CHROMIUM}" --headless --no-sandbox --disable-gpu --user-data-dir=${WORK}/chromium-profile
+                          --allow-file-access-from-files --virtual-time-budget=10000 --dump-dom "file://${check_page}"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE dom ERROR_VARIABLE e TIMEOUT 120)
+  set(result_pattern "<pre id=\"ssf-browser-check\">images=([0-9]+) loaded=([0-9]+) headline=([01])</pre>")
+  string(REGEX MATCH "${result_pattern}" found "${dom}")
+  if(NOT found)
+    message(FATAL_ERROR "the browser check wrote no result (rc ${rc}):\n${e}")
+  endif()
+  set(n_seen ${CMAKE_MATCH_1})
+  set(n_loaded ${CMAKE_MATCH_2})
+  set(headline ${CMAKE_MATCH_3})
+  message(STATUS "browser: ${found}")
+  if(NOT n_loaded EQUAL n_seen OR n_seen LESS 7 OR NOT n_seen EQUAL n_img OR NOT headline EQUAL 1)
+    message(FATAL_ERROR "in Chromium ${n_loaded} of ${n_seen} images loaded (want all, >= 7, ${n_img} in the page); "
+                        "table-headline present: ${headline} (want 1)")
+  endif()
+  file(REMOVE "${check_page}")
 
 else()
   message(FATAL_ERROR "unknown CASE '${CASE}'")

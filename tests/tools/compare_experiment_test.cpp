@@ -49,7 +49,11 @@ TEST(CompareExperiment, ShippedDefaultIsEmbeddedAndParses) {
   EXPECT_EQ(x.datasets[0].profile, "car");
   EXPECT_EQ(x.datasets[1].profile, "mav");
   EXPECT_EQ(x.datasets[2].profile, "handheld");
-  ASSERT_EQ(x.conditions.size(), 10u);  // normal, vision, all + the seven kinds alone
+  // normal, vision, all + the seven kinds alone, then the sweeps' points.
+  ASSERT_EQ(x.conditions.size(), 18u);
+  for (std::size_t c = 0; c < 10; ++c) EXPECT_TRUE(x.conditions[c].sweep.empty());
+  EXPECT_EQ(x.conditions[10].name, "vision_rate@0");
+  EXPECT_EQ(x.conditions[17].sweep, "all_rate");
   EXPECT_FALSE(x.conditions[0].degradation.has_value());
   EXPECT_EQ(x.datasets[3].kind, DatasetSpec::Kind::kRealMotion);
   EXPECT_EQ(x.datasets[3].max_frames, 200u);
@@ -91,6 +95,47 @@ TEST(CompareExperiment, ConditionsBuildTheirDegradations) {
   EXPECT_DOUBLE_EQ(imu.imu_noise_bias.event.probability, 0.0);
   EXPECT_DOUBLE_EQ(x.conditions[4].degradation->occlusion.event.probability, 0.5);
   EXPECT_EQ(x.conditions[4].name, "occl");
+}
+
+TEST(CompareExperiment, SweepsExpandIntoOneConditionPerRate) {
+  const Experiment x = parse(std::string(kMinimal) +
+                             "conditions: [normal]\n"
+                             "sweeps:\n"
+                             "  - {name: occ, kind: occlusion, rates: [0, 0.2, 0.5], datasets: [car]}\n"
+                             "  - {name: vis, preset: vision, rates: [0.25]}\n");
+  ASSERT_EQ(x.conditions.size(), 5u);
+  const ConditionSpec& clean = x.conditions[1];
+  EXPECT_EQ(clean.name, "occ@0");
+  EXPECT_EQ(clean.sweep, "occ");
+  EXPECT_FALSE(clean.degradation.has_value());  // rate 0 is the clean run
+  const ConditionSpec& half = x.conditions[3];
+  EXPECT_EQ(half.name, "occ@0.5");
+  EXPECT_DOUBLE_EQ(half.intensity, 0.5);
+  EXPECT_EQ(half.intensity_label, "event rate of occlusion");
+  EXPECT_DOUBLE_EQ(half.degradation->occlusion.event.probability, 0.5);
+  EXPECT_DOUBLE_EQ(half.degradation->missing_image.event.probability, 0.0);
+  EXPECT_EQ(half.datasets, std::vector<std::string>{"car"});
+  // A preset sweep sets every kind of the preset to the rate and leaves the others off.
+  const DegradationConfig& vision = *x.conditions[4].degradation;
+  EXPECT_DOUBLE_EQ(vision.occlusion.event.probability, 0.25);
+  EXPECT_DOUBLE_EQ(vision.blur_noise.event.probability, 0.25);
+  EXPECT_DOUBLE_EQ(vision.missing_image.event.probability, 0.25);
+  EXPECT_DOUBLE_EQ(vision.missing_imu.event.probability, 0.0);
+
+  InputError e = errorOf(std::string(kMinimal) + "sweeps:\n  - {name: s, kind: occlusion, rates: [0.5, 0.2]}\n");
+  EXPECT_EQ(e.field(), "sweeps[0].rates");
+  EXPECT_EQ(e.line(), 5);
+  e = errorOf(std::string(kMinimal) + "sweeps:\n  - {name: s, kind: fog, rates: [0.5]}\n");
+  EXPECT_EQ(e.field(), "sweeps[0].kind");
+  e = errorOf(std::string(kMinimal) + "sweeps:\n  - {name: s, kind: occlusion, preset: all, rates: [0.5]}\n");
+  EXPECT_EQ(e.field(), "sweeps[0]");
+  e = errorOf(std::string(kMinimal) + "sweeps:\n  - {name: s, kind: occlusion, rates: [1.5]}\n");
+  EXPECT_EQ(e.field(), "sweeps[0].rates");
+  e = errorOf(std::string(kMinimal) +
+              "sweeps:\n  - {name: s, kind: occlusion, rates: [0.1]}\n  - {name: s, preset: all, rates: [0.1]}\n");
+  EXPECT_EQ(e.field(), "sweeps[1].name");
+  e = errorOf(std::string(kMinimal) + "sweeps:\n  - {name: s, kind: occlusion, rates: [0.1], datasets: [boat]}\n");
+  EXPECT_EQ(e.field(), "sweeps[0].datasets");
 }
 
 TEST(CompareExperiment, RelativePathsStartAtTheFilesFolder) {

@@ -2,7 +2,8 @@
 // estimator of an experiment on every dataset and condition (config/experiments/;
 // the embedded default.yaml when no file is given) in parallel, and writes the
 // paper-style report. Layout of DIR:
-//   report.md, report.html (self-contained), report.json, tables/, figures/
+//   report.md, report.html (figures linked; --self-contained embeds them), report.json,
+//   tables/ (CSV and LaTeX), figures/, machine_dependent.md and machine/ (speed)
 //   timings.json       wall times per run and phase (kept out of the report, which is
 //                      identical when the experiment is rerun)
 //   experiment.yaml    the experiment text that was run
@@ -15,8 +16,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -36,6 +39,7 @@
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/estimator/input_error.h"
 #include "ssf/report/comparison_report.h"
+#include "ssf/report/comparison_speed.h"
 #include "ssf/report/writer.h"
 
 namespace ssf::cli {
@@ -47,6 +51,7 @@ struct CompareOptions {
   std::size_t jobs = 0;    ///< parallel runs; 0 = hardware concurrency
   bool fresh = false;      ///< ignore cached run results (datasets are still reused)
   bool no_plots = false;   ///< skip gnuplot
+  bool self_contained = false;  ///< embed the PNGs in report.html
   bool print_default = false;
 };
 
@@ -107,6 +112,24 @@ std::string runLabel(const Experiment& x, const RunSpec& run) {
          x.estimators[run.estimator].label + (run.degradation ? " seed " + std::to_string(run.seed) : "");
 }
 
+/// Each run's wall time and stage times, for the report's machine-dependent speed table.
+std::vector<report::RunTiming> runTimings(const std::vector<RunSpec>& runs, const std::vector<RunRecord>& records) {
+  std::vector<report::RunTiming> timings;
+  std::set<std::string> keys;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!keys.insert(runs[i].key).second) continue;  // a cell sharing an earlier run: timed once
+    report::RunTiming t{i, records[i].wall_time_s, runs[i].frames, {}, records[i].cached};
+    const nlohmann::json& d = records[i].diagnostics;
+    if (d.is_object() && d.contains("timings_ms") && d["timings_ms"].is_object()) {
+      for (const auto& [stage, ms] : d["timings_ms"].items()) {
+        if (ms.is_number()) t.stage_ms[stage] = ms.get<double>();
+      }
+    }
+    timings.push_back(std::move(t));
+  }
+  return timings;
+}
+
 int runCompare(const CompareOptions& o) {
   if (o.print_default) {
     std::cout << embeddedDefaultExperimentYaml();
@@ -165,7 +188,14 @@ int runCompare(const CompareOptions& o) {
   std::vector<RunSpec> runs = planRuns(experiment, datasets, out / "runs", buildIdentity());
   std::vector<RunRecord> records(runs.size());
   std::vector<std::size_t> pending;
+  // Cells with identical inputs (a sweep's rate 0 and the clean condition) share one run.
+  std::map<std::string, std::size_t> first_of_key;
+  std::vector<std::pair<std::size_t, std::size_t>> shared;  // (run, the run it repeats)
   for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (const auto [it, inserted] = first_of_key.emplace(runs[i].key, i); !inserted) {
+      shared.emplace_back(i, it->second);
+      continue;
+    }
     std::optional<RunRecord> cached = o.fresh ? std::nullopt : loadCachedRun(runs[i]);
     if (cached) {
       records[i] = std::move(*cached);
@@ -201,6 +231,7 @@ int runCompare(const CompareOptions& o) {
       records[pending[k]] = std::move(record);
     });
   }
+  for (const auto& [run, original] : shared) records[run] = records[original];
   const double runs_s = secondsSince(runs_start);
 
   // 3. Scores (from the trajectory files, so cached and fresh runs agree to the digit).
@@ -217,8 +248,9 @@ int runCompare(const CompareOptions& o) {
     input.notes.push_back("Benchmarking mode: every estimator starts from the ground-truth state at the first frame "
                           "(initialization is not part of this comparison).");
   }
-  input.notes.push_back("Wall times are in timings.json, not in this report, so rerunning the experiment gives an "
-                        "identical report.");
+  input.notes.push_back("Wall times and speed are in timings.json and in the machine-dependent section at the end of "
+                        "report.html (machine_dependent.md), so report.md, report.json and tables/ are identical when "
+                        "the experiment is rerun.");
   for (std::size_t d = 0; d < experiment.datasets.size(); ++d) {
     input.datasets.push_back({experiment.datasets[d].name, experiment.datasets[d].profile,
                               describe(experiment.datasets[d], datasets[d])});
@@ -226,7 +258,8 @@ int runCompare(const CompareOptions& o) {
   }
   for (const ConditionSpec& c : experiment.conditions) {
     input.conditions.push_back({c.name, c.description, !c.degradation.has_value(),
-                                c.degradation.has_value() && isSingleKind(*c.degradation)});
+                                c.degradation.has_value() && isSingleKind(*c.degradation), c.sweep, c.intensity,
+                                c.intensity_label});
   }
   for (const EstimatorSpec& e : experiment.estimators) {
     input.estimators.push_back({e.label, report::estimatorFamily(e.request.name)});
@@ -246,7 +279,10 @@ int runCompare(const CompareOptions& o) {
 
   report::WriteOptions write_options;
   write_options.render_plots = !o.no_plots;
-  const report::WrittenReport written = report::writeReport(report::buildComparisonReport(input), out, write_options);
+  write_options.self_contained = o.self_contained;
+  report::Document document = report::buildComparisonReport(input);
+  document.machine_dependent.push_back(report::speedSection(input, runTimings(runs, records), jobs));
+  const report::WrittenReport written = report::writeReport(document, out, write_options);
   for (const std::string& problem : written.plot_problems) std::cerr << "ssf compare: warning: " << problem << "\n";
   const double report_s = secondsSince(report_start);
 
@@ -269,6 +305,7 @@ int runCompare(const CompareOptions& o) {
   }
   timings["runs_total"] = runs.size();
   timings["runs_cached"] = cached;
+  timings["runs_shared"] = shared.size();  // cells answered by another cell's identical run
   timings["runs_failed"] = failed;
   writeFileAtomically(out / "timings.json", [&](std::ostream& s) { s << timings.dump(2) << "\n"; });
 
@@ -292,6 +329,8 @@ Command registerCompare(CLI::App& app) {
   sub->add_option("--jobs,-j", options->jobs, "Runs in parallel (default: the number of cores)");
   sub->add_flag("--fresh", options->fresh, "Rerun every estimator even when a cached result matches");
   sub->add_flag("--no-plots", options->no_plots, "Do not render figures with gnuplot");
+  sub->add_flag("--self-contained", options->self_contained,
+                "Embed the figures in report.html (one file to send around) instead of linking figures/*.png");
   sub->add_flag("--print-default", options->print_default, "Print the embedded default experiment and exit");
   return {sub, [options] { return runCompare(*options); }};
 }

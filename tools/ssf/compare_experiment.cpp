@@ -218,6 +218,65 @@ ConditionSpec parseCondition(const Context& ctx, const YAML::Node& node, std::si
   return c;
 }
 
+/// `preset` with every kind it uses at event rate `rate` (the other kinds stay off).
+DegradationConfig scaledPreset(const std::string& preset, double rate) {
+  DegradationConfig config = degradationPreset(preset);
+  for (DegradationEventOptions* event :
+       {&config.occlusion.event, &config.blur_noise.event, &config.missing_image.event, &config.imu_noise_bias.event,
+        &config.missing_imu.event, &config.spatial_misalignment.event, &config.temporal_misalignment.event}) {
+    if (event->probability > 0.0) event->probability = rate;
+  }
+  return config;
+}
+
+std::string rateText(double rate) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", rate);
+  return text;
+}
+
+/// One `sweeps:` entry -> one condition per rate, named "<name>@<rate>"; rate 0 is clean.
+std::vector<ConditionSpec> parseSweep(const Context& ctx, const YAML::Node& node, std::size_t index) {
+  const std::string where = "sweeps[" + std::to_string(index) + "]";
+  if (!node.IsMap()) ctx.fail(node, where, "must be a map with name, kind or preset, rates");
+  checkKeys(ctx, node, where, {"name", "kind", "preset", "rates", "datasets", "profiles"});
+  if (!node["name"]) ctx.fail(node, where + ".name", "is required");
+  const std::string name = text(ctx, node["name"], where + ".name");
+  if (name.empty() || name.find('@') != std::string::npos) ctx.fail(node["name"], where + ".name", "must be non-empty without '@'");
+  if ((node["kind"] ? 1 : 0) + (node["preset"] ? 1 : 0) != 1) ctx.fail(node, where, "give exactly one of kind, preset");
+  const bool is_kind = static_cast<bool>(node["kind"]);
+  const std::string key = is_kind ? ".kind" : ".preset";
+  const std::string source = text(ctx, node[is_kind ? "kind" : "preset"], where + key);
+  if (is_kind && !degradationKindFromString(source)) ctx.fail(node["kind"], where + ".kind", "unknown degradation kind '" + source + "'");
+  if (!is_kind && source != "vision" && source != "all") ctx.fail(node["preset"], where + ".preset", "must be vision or all");
+  const YAML::Node rates_node = node["rates"];
+  if (!rates_node || !rates_node.IsSequence() || rates_node.size() == 0) {
+    ctx.fail(rates_node ? rates_node : node, where + ".rates", "must be a non-empty list of rates in [0, 1]");
+  }
+  std::vector<double> rates;
+  for (const YAML::Node& r : rates_node) {
+    rates.push_back(number(ctx, r, where + ".rates", 0.0, 1.0));
+    if (rates.size() > 1 && !(rates.back() > rates[rates.size() - 2])) ctx.fail(r, where + ".rates", "must increase");
+  }
+  std::vector<ConditionSpec> points;
+  for (double rate : rates) {
+    ConditionSpec c;
+    c.name = name + "@" + rateText(rate);
+    c.sweep = name;
+    c.intensity = rate;
+    c.intensity_label = is_kind ? "event rate of " + source : "event rate of each " + source + " kind";
+    if (rate > 0.0) {
+      c.degradation = is_kind ? conditionDegradation(source, rate, ctx.source) : scaledPreset(source, rate);
+    }
+    c.description = rate > 0.0 ? source + " at event rate " + rateText(rate) + " (sweep " + name + ")"
+                               : "clean sensors (sweep " + name + ", rate 0)";
+    if (node["datasets"]) c.datasets = stringList(ctx, node["datasets"], where + ".datasets");
+    if (node["profiles"]) c.profiles = stringList(ctx, node["profiles"], where + ".profiles");
+    points.push_back(std::move(c));
+  }
+  return points;
+}
+
 EstimatorSpec parseEstimator(const Context& ctx, const YAML::Node& node, std::size_t index) {
   const std::string where = "estimators[" + std::to_string(index) + "]";
   EstimatorSpec e;
@@ -301,7 +360,7 @@ Experiment parseExperiment(const std::string& yaml_text, const std::string& sour
   if (!root.IsMap()) throw InputError(source_name, 0, "", "an experiment must be a YAML map");
   checkKeys(ctx, root, "",
             {"name", "description", "initialization", "seeds", "single_kind_probability", "datasets", "conditions",
-             "estimators", "unregistered_estimators", "metrics", "failure"});
+             "sweeps", "estimators", "unregistered_estimators", "metrics", "failure"});
   Experiment x;
   x.source = source_name;
   if (root["name"]) x.name = text(ctx, root["name"], "name");
@@ -345,6 +404,26 @@ Experiment parseExperiment(const std::string& yaml_text, const std::string& sour
         if (!dataset_names.count(d)) ctx.fail(conditions[i], "conditions[" + std::to_string(i) + "].datasets", "unknown dataset '" + d + "'");
       }
       x.conditions.push_back(std::move(c));
+    }
+  }
+  if (const YAML::Node sweeps = root["sweeps"]) {
+    if (!sweeps.IsSequence()) ctx.fail(sweeps, "sweeps", "must be a list");
+    std::set<std::string> sweep_names;
+    for (std::size_t i = 0; i < sweeps.size(); ++i) {
+      const std::string where = "sweeps[" + std::to_string(i) + "]";
+      std::vector<ConditionSpec> points = parseSweep(ctx, sweeps[i], i);
+      if (!sweep_names.insert(points.front().sweep).second) {
+        ctx.fail(sweeps[i], where + ".name", "duplicate sweep '" + points.front().sweep + "'");
+      }
+      for (ConditionSpec& c : points) {
+        if (std::any_of(x.conditions.begin(), x.conditions.end(), [&c](const ConditionSpec& o) { return o.name == c.name; })) {
+          ctx.fail(sweeps[i], where + ".name", "condition '" + c.name + "' exists already");
+        }
+        for (const std::string& d : c.datasets) {
+          if (!dataset_names.count(d)) ctx.fail(sweeps[i], where + ".datasets", "unknown dataset '" + d + "'");
+        }
+        x.conditions.push_back(std::move(c));
+      }
     }
   }
 

@@ -43,6 +43,9 @@ struct ConditionSpec {
   std::string description;                       ///< one line for the report
   std::vector<std::string> datasets;             ///< dataset names it runs on; empty = every dataset
   std::vector<std::string> profiles;             ///< or: the profiles it runs on; empty = every profile
+  std::string sweep;              ///< non-empty: a point of this intensity sweep (`sweeps:` key)
+  double intensity = 0.0;         ///< the sweep's x value (event rate 0..1)
+  std::string intensity_label;    ///< e.g. "event rate of occlusion"
 };
 
 struct EstimatorSpec {

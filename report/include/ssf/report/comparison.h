@@ -29,6 +29,11 @@ struct ComparisonCondition {
   std::string description;
   bool clean = false;       ///< no degradation
   bool single_kind = false; ///< one degradation kind alone (paper Table 1 columns)
+  /// Non-empty: a point of the intensity sweep of this name (robustness curves); such
+  /// conditions appear in the sweep's figure and table and in the failure list only.
+  std::string sweep = {};
+  double intensity = 0.0;   ///< the sweep's x value (e.g. the event rate, 0..1)
+  std::string intensity_label = {};  ///< its axis label (e.g. "event rate of occlusion")
 };
 
 struct ComparisonEstimator {

@@ -1,6 +1,6 @@
 #pragma once
 // A report: titled sections of paragraphs, tables and figures, plus machine-readable data.
-// writer.h turns it into Markdown + PNG files, one self-contained HTML page, CSV and JSON.
+// writer.h turns it into Markdown + PNG files, one HTML page, CSV, LaTeX and JSON.
 #include <string>
 #include <vector>
 
@@ -29,6 +29,11 @@ struct Document {
   std::vector<std::string> paragraphs;  ///< under the title
   std::vector<Section> sections;
   nlohmann::json data;  ///< every number of the report, written as report.json
+  /// Sections whose numbers depend on the machine and the moment (speed): shown at the end
+  /// of report.html under a banner saying so, and written to machine_dependent.md with
+  /// their tables in machine/<id>.csv|.tex and figures in machine/figures/ -- never into
+  /// report.md, report.json or tables/, which stay byte-identical when an experiment is rerun.
+  std::vector<Section> machine_dependent;
 };
 
 }  // namespace ssf::report

@@ -1,5 +1,6 @@
 #pragma once
-// A table of already formatted cells, written as Markdown, HTML or CSV.
+// A table of already formatted cells, written as Markdown, HTML, LaTeX or CSV.
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <utility>
@@ -17,12 +18,26 @@ struct Cell {
   std::optional<double> number;
 };
 
+/// A header spanning `span` consecutive columns (a two-level header, as in the paper's tables).
+struct ColumnGroup {
+  std::string label;  ///< empty: no group label over these columns
+  std::size_t span = 1;
+};
+
 struct Table {
-  std::string id;     ///< file stem for its CSV (letters, digits, '_', '-')
+  std::string id;     ///< file stem for its CSV and LaTeX (letters, digits, '_', '-')
   std::string title;
   std::vector<std::string> columns;
   std::vector<std::vector<Cell>> rows;  ///< each as long as `columns`
   std::string note;   ///< shown under the table (units, definitions)
+  /// Optional upper header row; the spans add up to columns.size(). HTML and LaTeX draw it
+  /// as a second header row; Markdown and CSV, which have one header row, write
+  /// "<group> <column>" instead.
+  std::vector<ColumnGroup> column_groups;
+  /// Row indices before which a rule separates row groups (families); LaTeX \midrule,
+  /// an HTML class; Markdown and CSV ignore it. 0 (the header's rule is there already) and
+  /// indices past the last row draw nothing.
+  std::vector<std::size_t> rule_before_rows;
 };
 
 /// Fixed-point with `precision` decimals (scientific below 1e-3 or at/above 1e6); "n/a" for NaN.
@@ -30,8 +45,13 @@ std::string formatNumber(double value, int precision = 4);
 
 /// GitHub-flavoured Markdown; '|' in cells is escaped.
 std::string toMarkdown(const Table& table);
-/// An HTML <table> (cells escaped) with the title as <caption>.
+/// An HTML <table id="table-<id>"> (cells escaped) with the title as <caption>, column
+/// groups as an upper header row and class="group-start" on rows after a rule.
 std::string toHtml(const Table& table);
+/// A booktabs LaTeX table (\toprule / \midrule / \bottomrule, \cmidrule under column
+/// groups) in a table environment, the title as caption and the note under it;
+/// LaTeX's special characters escaped.
+std::string toLatex(const Table& table);
 /// RFC 4180 CSV with a header row; numbers at full precision (%.17g), NaN as empty.
 std::string toCsv(const Table& table);
 
