@@ -18,6 +18,7 @@ target_sources(ssf PRIVATE
   ssf/command_compare.cpp
   ssf/compare_experiment.cpp
   ssf/compare_hash.cpp
+  ssf/compare_shard.cpp
   ssf/compare_datasets.cpp
   ssf/compare_runs.cpp
   ssf/compare_scoring.cpp

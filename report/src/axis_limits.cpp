@@ -95,9 +95,18 @@ std::vector<std::string> fitTopView(std::vector<LinePlot>& panels) {
       y.add(quantile(series.y, 0.98));
     }
   }
-  const AxisRange x_range = withMargin(x, 0.05), y_range = withMargin(y, 0.05);
+  AxisRange x_range = withMargin(x, 0.05), y_range = withMargin(y, 0.05);
   std::vector<std::string> leaving;
   if (!x_range || !y_range) return leaving;
+  // At one metre per metre a straight drive would be a sliver: the short side is widened
+  // (about its centre) to at least half the long one.
+  const double width = x_range->second - x_range->first, height = y_range->second - y_range->first;
+  auto widen = [](AxisRange& r, double to) {
+    const double centre = 0.5 * (r->first + r->second);
+    r = std::make_pair(centre - 0.5 * to, centre + 0.5 * to);
+  };
+  if (height < 0.5 * width) widen(y_range, 0.5 * width);
+  if (width < 0.5 * height) widen(x_range, 0.5 * height);
   for (LinePlot& panel : panels) {
     panel.x_range = x_range;
     panel.y_range = y_range;

@@ -26,7 +26,8 @@ ErrorAxis errorAxis(const std::vector<double>& values, double q = 0.99);
 
 /// Top-view limits of `panels`: each panel's last series is the reference; the limits
 /// hold the whole reference and the central 96 % of every estimate's coordinates, plus a
-/// margin. Returns the names of the series that leave the frame.
+/// margin, the short side widened to half the long one. Returns the names of the series
+/// that leave the frame.
 std::vector<std::string> fitTopView(std::vector<LinePlot>& panels);
 
 }  // namespace ssf::report::comparison

@@ -43,7 +43,6 @@ std::pair<LinePlot, LinePlot> familyPanels(const ComparisonInput& input, const C
   error.y_label = "per-frame t error [m]";
   fails.y_label = "Fail share";
   fails.y_range = std::make_pair(-0.02, 1.02);
-  fails.key = false;  // the same lines as the error panel above, which carries the legend
   for (std::size_t e = 0; e < input.estimators.size(); ++e) {
     if (input.estimators[e].family != family) continue;
     Series t, f;

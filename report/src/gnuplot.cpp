@@ -133,13 +133,26 @@ std::string seriesItem(const Series& s, const fs::path& data_file) {
   return item + " title " + quote(s.name);
 }
 
+/// Bottom margin [character heights] for a legend of `entries` below the x axis (three
+/// entries a row) and `extra` lines of slanted tic labels.
+int belowKeyMargin(std::size_t entries, int extra) { return 5 + extra + static_cast<int>((entries + 2) / 3); }
+
 /// Settings and the plot command of one line plot (a whole figure or one panel); every
 /// setting a previous panel may have changed is set again.
-void writeLinePlot(std::ostream& gp, const LinePlot& line, const fs::path& work_dir, std::size_t panel) {
+void writeLinePlot(std::ostream& gp, const LinePlot& line, const fs::path& work_dir, std::size_t panel,
+                   bool key_right) {
   gp << "set title " << quote(line.title) << "\n";
   gp << "set xlabel " << quote(line.x_label) << "\n";
   gp << "set ylabel " << quote(line.y_label) << "\n";
-  gp << (line.key ? "set key below horizontal box\n" : "unset key\n");
+  if (!line.key) {
+    gp << "unset key\n";
+  } else if (key_right || line.key_place == LinePlot::KeyPlace::kRight) {
+    gp << "set key outside right top vertical box\n";
+  } else {
+    // A legend below needs room of its own, or gnuplot draws it over the x label.
+    gp << "set key below horizontal box\nset bmargin " << belowKeyMargin(line.series.size(), 0) << "\n";
+  }
+  if (!line.key || key_right || line.key_place == LinePlot::KeyPlace::kRight) gp << "set bmargin\n";
   gp << (line.equal_axes ? "set size ratio -1\n" : "set size noratio\n");
   gp << "set xrange " << range(line.x_range) << "\nset yrange " << range(line.y_range) << "\n";
   std::vector<std::string> items;
@@ -206,14 +219,14 @@ std::string GnuplotRenderer::script(const Plot& plot, const fs::path& png_path, 
   gp << "set datafile missing \"NaN\"\n";
   gp << "set grid\n";
   if (const auto* line = std::get_if<LinePlot>(&plot)) {
-    writeLinePlot(gp, *line, work_dir, 0);
+    writeLinePlot(gp, *line, work_dir, 0, false);
     return gp.str();
   }
   if (panels != nullptr) {
     const std::size_t columns = std::max<std::size_t>(1, std::min(panels->columns, panels->panels.size()));
     const std::size_t rows = std::max<std::size_t>(1, (panels->panels.size() + columns - 1) / columns);
     gp << "set multiplot layout " << rows << "," << columns << " title " << quote(panels->title) << "\n";
-    for (std::size_t p = 0; p < panels->panels.size(); ++p) writeLinePlot(gp, panels->panels[p], work_dir, p);
+    for (std::size_t p = 0; p < panels->panels.size(); ++p) writeLinePlot(gp, panels->panels[p], work_dir, p, true);
     gp << "unset multiplot\n";
     return gp.str();
   }
@@ -227,6 +240,7 @@ std::string GnuplotRenderer::script(const Plot& plot, const fs::path& png_path, 
   for (const auto& c : bars.categories) longest = std::max(longest, c.size());
   // Long category names (degradation kinds) are slanted so neighbours do not overlap.
   gp << (longest > 8 ? "set xtics rotate by 25 right nomirror\n" : "set xtics nomirror\n");
+  gp << "set bmargin " << belowKeyMargin(bars.groups.size(), longest > 8 ? 2 : 0) << "\n";
   if (bars.categories.empty() || bars.groups.empty()) {
     gp << "set label 1 \"no data\" at graph 0.5,0.5 center\nplot [0:1][0:1] NaN notitle\n";
     return gp.str();

@@ -35,7 +35,7 @@ ssf_add_gtest(NAME tools_run_observation_source_test
 # is the fixture; the rerun (cache, determinism) and the headless-Chromium screenshot use it.
 set(SSF_COMPARE_TEST_DIR "${CMAKE_CURRENT_BINARY_DIR}/compare_cli")
 find_program(SSF_CHROMIUM NAMES chromium chromium-browser google-chrome)
-foreach(compare_case quick rerun bad_yaml screenshot)
+foreach(compare_case quick rerun shard bad_yaml screenshot)
   add_test(NAME tools_compare_${compare_case}
     COMMAND ${CMAKE_COMMAND} -DSSF=$<TARGET_FILE:ssf> -DWORK=${SSF_COMPARE_TEST_DIR}
             -DEXPERIMENT=${PROJECT_SOURCE_DIR}/config/experiments/quick.yaml -DCASE=${compare_case}
@@ -43,14 +43,14 @@ foreach(compare_case quick rerun bad_yaml screenshot)
   set_tests_properties(tools_compare_${compare_case} PROPERTIES LABELS "tools;cli;compare" TIMEOUT 600)
 endforeach()
 set_tests_properties(tools_compare_quick PROPERTIES FIXTURES_SETUP ssf_compare_quick)
-set_tests_properties(tools_compare_rerun tools_compare_screenshot PROPERTIES FIXTURES_REQUIRED ssf_compare_quick)
+set_tests_properties(tools_compare_rerun tools_compare_shard tools_compare_screenshot PROPERTIES FIXTURES_REQUIRED ssf_compare_quick)
 # The screenshot reads what the rerun rewrites (atomically); keep them apart anyway.
 set_tests_properties(tools_compare_screenshot PROPERTIES DEPENDS tools_compare_rerun)
 
-# Experiment YAML parsing and the cache's stable hash (tools/ssf/compare_experiment.h).
+# Experiment YAML parsing, the cache's stable hash and --shard K/N (tools/ssf/compare_*.h).
 ssf_add_gtest(NAME tools_compare_experiment_test
   SOURCES compare_experiment_test.cpp ${PROJECT_SOURCE_DIR}/tools/ssf/compare_experiment.cpp
-          ${PROJECT_SOURCE_DIR}/tools/ssf/compare_hash.cpp
+          ${PROJECT_SOURCE_DIR}/tools/ssf/compare_hash.cpp ${PROJECT_SOURCE_DIR}/tools/ssf/compare_shard.cpp
   LINK ssf::degradations ssf::evaluation ssf::datasets yaml-cpp
   LABELS tools compare)
 target_include_directories(tools_compare_experiment_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/ssf)

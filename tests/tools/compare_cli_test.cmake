@@ -6,6 +6,7 @@
 #   rerun       same command again: every run comes from the cache and the report is
 #               byte-identical; then --fresh recomputes everything: still identical
 #               (the estimators are deterministic and timings stay out of the report)
+#   shard       --shard 1/2 and 2/2 into one cache, then --report-only: byte-identical to quick
 #   bad_yaml    a broken experiment exits 2 naming file, line and key
 #   screenshot  headless Chromium renders report.html to a PNG, and in a copy of the page a
 #               script checks that every <img> loaded and the headline table is there
@@ -94,7 +95,7 @@ if(CASE STREQUAL "quick")
   # The comparison's numbers equal what `ssf run` + `ssf evaluate` compute independently
   # for the same run (MSCKF, clean car, ground-truth start, posyaw alignment).
   file(GLOB car_dataset LIST_DIRECTORIES true "${out}/datasets/car-*")
-  list(FILTER car_dataset EXCLUDE REGEX "partial$")
+  list(FILTER car_dataset EXCLUDE REGEX "partial")
   run_ok("${SSF}" run -e msckf "${car_dataset}" --init ground-truth --out "${WORK}/msckf_car.tum")
   run_ok("${SSF}" evaluate --gt "${car_dataset}/mav0/state_groundtruth_estimate0/data.csv" --gt-format euroc
          --est "${WORK}/msckf_car.tum" --est-format tum --align posyaw --kitti-lengths 5 10 --rpe-delta 1
@@ -151,6 +152,42 @@ elseif(CASE STREQUAL "rerun")
   snapshot("${out}" third)
   if(NOT first STREQUAL third)
     message(FATAL_ERROR "recomputing the experiment changed the report:\n${first}\nvs\n${third}")
+  endif()
+
+elseif(CASE STREQUAL "shard")
+  # Two shards of a job array into one cache, then --report-only: the same report as the
+  # unsharded first run, byte for byte.
+  file(READ "${WORK}/first_snapshot.txt" first)
+  set(sharded "${WORK}/sharded")
+  file(REMOVE_RECURSE "${sharded}")
+  run_ok("${SSF}" compare "${EXPERIMENT}" --out "${sharded}" --jobs 2 --shard 1/2)
+  if(EXISTS "${sharded}/report.md" OR NOT EXISTS "${sharded}/shards/shard-1-of-2.json")
+    message(FATAL_ERROR "a shard must record what it ran and write no report")
+  endif()
+  execute_process(COMMAND "${SSF}" compare "${EXPERIMENT}" --out "${sharded}" --report-only
+                  RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "--report-only.*runs are not in the cache")
+    message(FATAL_ERROR "--report-only with a shard missing must exit 2 saying so (rc ${rc}):\n${err}")
+  endif()
+  run_ok("${SSF}" compare "${EXPERIMENT}" --out "${sharded}" --jobs 2 --shard 2/2)
+  file(READ "${sharded}/shards/shard-1-of-2.json" one)
+  file(READ "${sharded}/shards/shard-2-of-2.json" two)
+  string(JSON ran_one LENGTH "${one}" ran)
+  string(JSON ran_two LENGTH "${two}" ran)
+  math(EXPR ran_both "${ran_one} + ${ran_two}")
+  json_get(shared "${WORK}/quick/timings.json" runs_shared)
+  math(EXPR distinct "${expected_runs} - ${shared}")
+  if(NOT ran_both EQUAL distinct OR ran_one EQUAL 0 OR ran_two EQUAL 0)
+    message(FATAL_ERROR "shards ran ${ran_one} + ${ran_two} runs; the grid has ${distinct} distinct runs")
+  endif()
+  run_ok("${SSF}" compare "${EXPERIMENT}" --out "${sharded}" --jobs 2 --report-only)
+  json_get(cached "${sharded}/timings.json" runs_cached)
+  if(NOT cached EQUAL expected_runs)
+    message(FATAL_ERROR "--report-only ran something: ${cached} of ${expected_runs} runs from the cache")
+  endif()
+  snapshot("${sharded}" merged)
+  if(NOT first STREQUAL merged)
+    message(FATAL_ERROR "the sharded report differs from the unsharded one:\n${first}\nvs\n${merged}")
   endif()
 
 elseif(CASE STREQUAL "bad_yaml")

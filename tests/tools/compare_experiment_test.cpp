@@ -8,6 +8,7 @@
 
 #include "compare_experiment.h"
 #include "compare_hash.h"
+#include "compare_shard.h"
 #include "ssf/estimator/input_error.h"
 
 namespace ssf::cli {
@@ -181,6 +182,29 @@ TEST(CompareExperiment, DuplicateNamesAreRejected) {
   const InputError e = errorOf("datasets:\n  - {name: a, profile: car}\n  - {name: a, profile: mav}\nestimators: [msckf]\n");
   EXPECT_EQ(e.line(), 3);
   EXPECT_NE(e.problem().find("duplicate"), std::string::npos);
+}
+
+TEST(CompareShard, ParsesKOfNAndDealsRunsRoundRobin) {
+  const Shard s = parseShard("2/3");
+  EXPECT_EQ(s.index, 2u);
+  EXPECT_EQ(s.count, 3u);
+  // Every run lands in exactly one shard.
+  for (std::size_t ordinal = 0; ordinal < 10; ++ordinal) {
+    int owners = 0;
+    for (std::size_t k = 1; k <= 3; ++k) owners += inShard(ordinal, Shard{k, 3}) ? 1 : 0;
+    EXPECT_EQ(owners, 1) << ordinal;
+  }
+  EXPECT_TRUE(inShard(1, s));
+  EXPECT_TRUE(inShard(4, s));
+  EXPECT_FALSE(inShard(0, s));
+  for (const char* bad : {"0/2", "3/2", "1/0", "1", "a/b", "1/2/3", "-1/2", "1/2 ", "1/200000"}) {
+    try {
+      parseShard(bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "--shard");
+    }
+  }
 }
 
 TEST(CompareHash, StableAndSensitiveToBoundaries) {

@@ -1,4 +1,5 @@
-// `ssf compare [EXPERIMENT] --out DIR [--jobs N] [--fresh] [--no-plots]`: runs every
+// `ssf compare [EXPERIMENT] --out DIR [--jobs N] [--fresh] [--no-plots] [--self-contained]
+// [--shard K/N | --report-only]`: runs every
 // estimator of an experiment on every dataset and condition (config/experiments/;
 // the embedded default.yaml when no file is given) in parallel, and writes the
 // paper-style report. Layout of DIR:
@@ -9,6 +10,8 @@
 //   experiment.yaml    the experiment text that was run
 //   datasets/          simulated sequences, rendered once per spec
 //   runs/<key>/        one folder per run (compare_runs.h); reused when its inputs are unchanged
+//   shards/            with --shard K/N: what each shard ran (compare_shard.h); the report is
+//                      then written by --report-only from the complete cache
 // Failed runs do not stop the comparison: they are "Fail" cells with their reason.
 #include <algorithm>
 #include <chrono>
@@ -19,6 +22,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -34,6 +38,7 @@
 #include "compare_parallel.h"
 #include "compare_runs.h"
 #include "compare_scoring.h"
+#include "compare_shard.h"
 #include "estimator_factory.h"
 #include "progress.h"
 #include "ssf/datasets/atomic_output.h"
@@ -52,6 +57,8 @@ struct CompareOptions {
   bool fresh = false;      ///< ignore cached run results (datasets are still reused)
   bool no_plots = false;   ///< skip gnuplot
   bool self_contained = false;  ///< embed the PNGs in report.html
+  std::string shard;            ///< "K/N": run only this shard's runs, write no report
+  bool report_only = false;     ///< run nothing: the report from a complete cache
   bool print_default = false;
 };
 
@@ -130,20 +137,13 @@ std::vector<report::RunTiming> runTimings(const std::vector<RunSpec>& runs, cons
   return timings;
 }
 
-int runCompare(const CompareOptions& o) {
-  if (o.print_default) {
-    std::cout << embeddedDefaultExperimentYaml();
-    return 0;
-  }
-  if (o.out.empty()) throw InputError("command line", 0, "--out", "is required");
-  const auto start = std::chrono::steady_clock::now();
-  const Experiment experiment = o.experiment.empty()
-                                    ? parseExperiment(embeddedDefaultExperimentYaml(), "embedded default experiment",
-                                                      std::filesystem::current_path(), estimatorNames())
-                                    : loadExperiment(o.experiment, estimatorNames());
-  const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
-  const std::filesystem::path out(o.out);
-  std::filesystem::create_directories(out);
+Experiment loadFor(const CompareOptions& o) {
+  return o.experiment.empty() ? parseExperiment(embeddedDefaultExperimentYaml(), "embedded default experiment",
+                                                std::filesystem::current_path(), estimatorNames())
+                              : loadExperiment(o.experiment, estimatorNames());
+}
+
+void saveExperimentText(const CompareOptions& o, const std::filesystem::path& out) {
   writeFileAtomically(out / "experiment.yaml", [&](std::ostream& s) {
     if (o.experiment.empty()) {
       s << embeddedDefaultExperimentYaml();
@@ -151,106 +151,112 @@ int runCompare(const CompareOptions& o) {
       s << std::ifstream(o.experiment).rdbuf();
     }
   });
-  std::cout << "ssf compare: experiment '" << experiment.name << "' (" << experiment.source << "), "
-            << experiment.datasets.size() << " datasets, " << experiment.conditions.size() << " conditions, "
-            << experiment.estimators.size() << " estimators, " << experiment.seeds.size() << " seeds, " << jobs
-            << " jobs\n";
-  for (const SkippedEstimator& s : experiment.skipped_estimators) {
-    std::cout << "  skipping estimator " << s.name << ": " << s.reason << "\n";
-  }
+}
 
-  // 1. Datasets: render what is not cached, read everything once.
-  const auto datasets_start = std::chrono::steady_clock::now();
+/// Renders what is not cached and reads every dataset once.
+std::vector<PreparedDataset> prepareDatasets(const Experiment& experiment, const std::filesystem::path& out,
+                                             std::size_t jobs) {
   std::vector<PreparedDataset> datasets(experiment.datasets.size());
-  {
-    std::mutex mutex;
-    parallelFor(datasets.size(), jobs, [&](std::size_t i) {
-      ProgressPrinter progress("render " + experiment.datasets[i].name);
-      datasets[i] = prepareDataset(experiment.datasets[i], out / "datasets", [&](std::size_t done, std::size_t total) {
-        std::lock_guard<std::mutex> lock(mutex);
-        progress.update(done, total);
-      });
+  std::mutex mutex;
+  parallelFor(datasets.size(), jobs, [&](std::size_t i) {
+    ProgressPrinter progress("render " + experiment.datasets[i].name);
+    datasets[i] = prepareDataset(experiment.datasets[i], out / "datasets", [&](std::size_t done, std::size_t total) {
       std::lock_guard<std::mutex> lock(mutex);
-      const PreparedDataset& p = datasets[i];
-      std::cout << "  dataset " << experiment.datasets[i].name << ": "
-                << (p.sequence ? (p.generated ? "rendered " : "cached ") + p.folder.string() : "skipped, " + p.skipped_reason)
-                << "\n";
+      progress.update(done, total);
     });
-  }
-  const double datasets_s = secondsSince(datasets_start);
-  std::vector<Trajectory> ground_truth(datasets.size());
-  for (std::size_t i = 0; i < datasets.size(); ++i) {
-    if (datasets[i].sequence) ground_truth[i] = groundTruthTrajectory(*datasets[i].sequence);
-  }
+    std::lock_guard<std::mutex> lock(mutex);
+    const PreparedDataset& p = datasets[i];
+    std::cout << "  dataset " << experiment.datasets[i].name << ": "
+              << (p.sequence ? (p.generated ? "rendered " : "cached ") + p.folder.string() : "skipped, " + p.skipped_reason)
+              << "\n";
+  });
+  return datasets;
+}
 
-  // 2. Runs: reuse cached results, run the rest in parallel with progress over frames.
-  const auto runs_start = std::chrono::steady_clock::now();
-  std::vector<RunSpec> runs = planRuns(experiment, datasets, out / "runs", buildIdentity());
-  std::vector<RunRecord> records(runs.size());
-  std::vector<std::size_t> pending;
-  // Cells with identical inputs (a sweep's rate 0 and the clean condition) share one run.
+/// The grid's runs, their records (cached ones filled in) and what is left to run.
+struct Grid {
+  std::vector<RunSpec> runs;
+  std::vector<RunRecord> records;
+  std::vector<std::size_t> pending;  ///< runs to execute here
+  std::vector<std::size_t> missing;  ///< distinct runs neither cached nor run here (other shards)
+  /// Cells with identical inputs (a sweep's rate 0 and the clean condition) share one run:
+  /// (run, the earlier run it repeats).
+  std::vector<std::pair<std::size_t, std::size_t>> shared;
+};
+
+Grid planGrid(const Experiment& experiment, const std::vector<PreparedDataset>& datasets,
+              const std::filesystem::path& out, bool fresh, const std::optional<Shard>& shard) {
+  Grid grid;
+  grid.runs = planRuns(experiment, datasets, out / "runs", buildIdentity());
+  grid.records.resize(grid.runs.size());
   std::map<std::string, std::size_t> first_of_key;
-  std::vector<std::pair<std::size_t, std::size_t>> shared;  // (run, the run it repeats)
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (const auto [it, inserted] = first_of_key.emplace(runs[i].key, i); !inserted) {
-      shared.emplace_back(i, it->second);
+  for (std::size_t i = 0; i < grid.runs.size(); ++i) {
+    const auto [it, inserted] = first_of_key.emplace(grid.runs[i].key, i);
+    if (!inserted) {
+      grid.shared.emplace_back(i, it->second);
       continue;
     }
-    std::optional<RunRecord> cached = o.fresh ? std::nullopt : loadCachedRun(runs[i]);
+    std::optional<RunRecord> cached = fresh ? std::nullopt : loadCachedRun(grid.runs[i]);
     if (cached) {
-      records[i] = std::move(*cached);
+      grid.records[i] = std::move(*cached);
+    } else if (!shard || inShard(first_of_key.size() - 1, *shard)) {
+      grid.pending.push_back(i);
     } else {
-      pending.push_back(i);
+      grid.missing.push_back(i);
     }
   }
-  std::cout << "ssf compare: " << runs.size() << " runs, " << runs.size() - pending.size() << " cached, "
-            << pending.size() << " to run\n";
-  {
-    std::size_t total_frames = 0;
-    for (std::size_t i : pending) total_frames += runs[i].frames;
-    std::mutex mutex;
-    std::size_t frames_done = 0;
-    std::size_t runs_done = 0;
-    ProgressPrinter progress("compare (frames)");
-    parallelFor(pending.size(), jobs, [&](std::size_t k) {
-      const RunSpec& run = runs[pending[k]];
-      std::size_t reported = 0;
-      RunRecord record = executeRun(run, experiment, datasets[run.dataset], [&](std::size_t done, std::size_t) {
-        std::lock_guard<std::mutex> lock(mutex);
-        frames_done += done - reported;
-        reported = done;
-        progress.update(frames_done, total_frames);
-      });
-      std::lock_guard<std::mutex> lock(mutex);
-      frames_done += run.frames - std::min(reported, run.frames);
-      ++runs_done;
-      std::cout << "  [" << runs_done << "/" << pending.size() << "] " << runLabel(experiment, run) << ": "
-                << (record.ok ? "ok" : "Fail (" + record.reason + ")") << ", " << fixed(record.wall_time_s, 1)
-                << " s\n";
-      progress.update(frames_done, total_frames);
-      records[pending[k]] = std::move(record);
-    });
-  }
-  for (const auto& [run, original] : shared) records[run] = records[original];
-  const double runs_s = secondsSince(runs_start);
+  return grid;
+}
 
-  // 3. Scores (from the trajectory files, so cached and fresh runs agree to the digit).
-  const auto report_start = std::chrono::steady_clock::now();
-  report::ComparisonInput input;
-  input.title = "Side-by-side comparison: " + experiment.name;
-  if (!experiment.description.empty()) input.notes.push_back(experiment.description);
+/// Runs the pending runs in parallel with progress over frames, then fills the shared cells.
+void executePending(Grid& grid, const Experiment& experiment, const std::vector<PreparedDataset>& datasets,
+                    std::size_t jobs) {
+  std::size_t total_frames = 0;
+  for (std::size_t i : grid.pending) total_frames += grid.runs[i].frames;
+  std::mutex mutex;
+  std::size_t frames_done = 0, runs_done = 0;
+  ProgressPrinter progress("compare (frames)");
+  parallelFor(grid.pending.size(), jobs, [&](std::size_t k) {
+    const RunSpec& run = grid.runs[grid.pending[k]];
+    std::size_t reported = 0;
+    RunRecord record = executeRun(run, experiment, datasets[run.dataset], [&](std::size_t done, std::size_t) {
+      std::lock_guard<std::mutex> lock(mutex);
+      frames_done += done - reported;
+      reported = done;
+      progress.update(frames_done, total_frames);
+    });
+    std::lock_guard<std::mutex> lock(mutex);
+    frames_done += run.frames - std::min(reported, run.frames);
+    ++runs_done;
+    std::cout << "  [" << runs_done << "/" << grid.pending.size() << "] " << runLabel(experiment, run) << ": "
+              << (record.ok ? "ok" : "Fail (" + record.reason + ")") << ", " << fixed(record.wall_time_s, 1) << " s\n";
+    progress.update(frames_done, total_frames);
+    grid.records[grid.pending[k]] = std::move(record);
+  });
+  for (const auto& [run, original] : grid.shared) grid.records[run] = grid.records[original];
+}
+
+std::vector<std::string> reportNotes(const Experiment& experiment) {
+  std::vector<std::string> notes;
+  if (!experiment.description.empty()) notes.push_back(experiment.description);
   std::string seeds;
   for (std::uint64_t s : experiment.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
-  input.notes.push_back("Experiment: " + experiment.source + ". Degradation seeds: " + seeds +
-                        " (clean runs do not depend on the seed and run once). Trajectory alignment for ATE: " +
-                        experiment.alignment_name + ".");
+  notes.push_back("Experiment: " + experiment.source + ". Degradation seeds: " + seeds +
+                  " (clean runs do not depend on the seed and run once). Trajectory alignment for ATE: " +
+                  experiment.alignment_name + ".");
   if (experiment.initialize_from_ground_truth) {
-    input.notes.push_back("Benchmarking mode: every estimator starts from the ground-truth state at the first frame "
-                          "(initialization is not part of this comparison).");
+    notes.push_back("Benchmarking mode: every estimator starts from the ground-truth state at the first frame "
+                    "(initialization is not part of this comparison).");
   }
-  input.notes.push_back("Wall times and speed are in timings.json and in the machine-dependent section at the end of "
-                        "report.html (machine_dependent.md), so report.md, report.json and tables/ are identical when "
-                        "the experiment is rerun.");
+  notes.push_back("Wall times and speed are in timings.json and in the machine-dependent section at the end of "
+                  "report.html (machine_dependent.md), so report.md, report.json and tables/ are identical when "
+                  "the experiment is rerun.");
+  return notes;
+}
+
+/// Datasets, conditions and estimators as the report names them.
+void describeGrid(const Experiment& experiment, const std::vector<PreparedDataset>& datasets,
+                  report::ComparisonInput& input) {
   for (std::size_t d = 0; d < experiment.datasets.size(); ++d) {
     input.datasets.push_back({experiment.datasets[d].name, experiment.datasets[d].profile,
                               describe(experiment.datasets[d], datasets[d])});
@@ -262,54 +268,144 @@ int runCompare(const CompareOptions& o) {
                                 c.intensity_label});
   }
   for (const EstimatorSpec& e : experiment.estimators) {
-    input.estimators.push_back({e.label, report::estimatorFamily(e.request.name)});
-    input.estimators.back().name = e.request.name;
+    input.estimators.push_back({e.label, report::estimatorFamily(e.request.name), e.request.name});
   }
   for (const SkippedEstimator& s : experiment.skipped_estimators) input.skipped_estimators.emplace_back(s.name, s.reason);
-  input.runs.resize(runs.size());
-  parallelFor(runs.size(), jobs, [&](std::size_t i) {
-    const RunSpec& run = runs[i];
-    // Figures come from the first seed of each cell.
-    const bool first_seed = run.seed == experiment.seeds.front();
-    input.runs[i] = scoreRun(run, records[i], experiment, datasets[run.dataset], ground_truth[run.dataset], first_seed);
+}
+
+/// Scores every run from its trajectory file (cached and fresh runs agree to the digit).
+report::ComparisonInput comparisonInput(const Experiment& experiment, const std::vector<PreparedDataset>& datasets,
+                                        const Grid& grid, std::size_t jobs) {
+  std::vector<Trajectory> ground_truth(datasets.size());
+  for (std::size_t i = 0; i < datasets.size(); ++i) {
+    if (datasets[i].sequence) ground_truth[i] = groundTruthTrajectory(*datasets[i].sequence);
+  }
+  report::ComparisonInput input;
+  input.title = "Side-by-side comparison: " + experiment.name;
+  input.notes = reportNotes(experiment);
+  describeGrid(experiment, datasets, input);
+  input.runs.resize(grid.runs.size());
+  parallelFor(grid.runs.size(), jobs, [&](std::size_t i) {
+    const RunSpec& run = grid.runs[i];
+    const bool first_seed = run.seed == experiment.seeds.front();  // figures come from the first seed
+    input.runs[i] = scoreRun(run, grid.records[i], experiment, datasets[run.dataset], ground_truth[run.dataset], first_seed);
   });
   std::vector<std::string> baseline_problems;
-  input.baselines = computeBaselines(experiment, datasets, ground_truth, runs, jobs, &baseline_problems);
+  input.baselines = computeBaselines(experiment, datasets, ground_truth, grid.runs, jobs, &baseline_problems);
   for (const std::string& problem : baseline_problems) std::cerr << "ssf compare: warning: " << problem << "\n";
+  return input;
+}
 
+nlohmann::json runTimingsJson(const Experiment& experiment, const Grid& grid) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (std::size_t i = 0; i < grid.runs.size(); ++i) {
+    const nlohmann::json& d = grid.records[i].diagnostics;
+    runs.push_back({{"run", runLabel(experiment, grid.runs[i])},
+                    {"key", grid.runs[i].key},
+                    {"cached", grid.records[i].cached},
+                    {"wall_time_s", grid.records[i].wall_time_s},
+                    {"frames", grid.runs[i].frames},
+                    {"frames_per_second", d.is_object() ? d.value("frames_per_second", 0.0) : 0.0},
+                    {"timings_ms", d.is_object() && d.contains("timings_ms") ? d["timings_ms"] : nlohmann::json()}});
+  }
+  return runs;
+}
+
+/// A shard's share of the grid: run it, record what it ran, write no report.
+int runShard(const CompareOptions& o, const Shard& shard, const Experiment& experiment,
+             const std::vector<PreparedDataset>& datasets, Grid& grid, std::size_t jobs) {
+  const auto start = std::chrono::steady_clock::now();
+  std::cout << "ssf compare: shard " << shard.index << "/" << shard.count << ": " << grid.pending.size()
+            << " runs to run here, " << grid.missing.size() << " left to the other shards\n";
+  executePending(grid, experiment, datasets, jobs);
+  nlohmann::json ran = nlohmann::json::array();
+  for (std::size_t i : grid.pending) ran.push_back({{"run", runLabel(experiment, grid.runs[i])}, {"key", grid.runs[i].key}});
+  const std::filesystem::path file = std::filesystem::path(o.out) / "shards" /
+                                     ("shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json");
+  std::filesystem::create_directories(file.parent_path());
+  const nlohmann::json record = {{"shard", shard.index}, {"of", shard.count}, {"jobs", jobs},
+                                 {"wall_time_s", secondsSince(start)}, {"ran", ran}};
+  writeFileAtomically(file, [&](std::ostream& s) { s << record.dump(2) << "\n"; });
+  std::cout << "ssf compare: shard " << shard.index << "/" << shard.count << " done in "
+            << fixed(secondsSince(start), 1) << " s (" << file.string() << "); once every shard is done: ssf compare "
+            << (o.experiment.empty() ? std::string() : o.experiment + " ") << "--out " << o.out << " --report-only\n";
+  return 0;
+}
+
+/// Refuses --report-only while runs are missing from the cache, naming the first.
+void requireCompleteCache(const Experiment& experiment, const Grid& grid) {
+  if (grid.pending.empty()) return;
+  throw InputError("command line", 0, "--report-only",
+                   std::to_string(grid.pending.size()) + " of " + std::to_string(grid.runs.size() - grid.shared.size()) +
+                       " runs are not in the cache (first: " + runLabel(experiment, grid.runs[grid.pending.front()]) +
+                       "); run the missing shards, or compare without --report-only");
+}
+
+int runCompare(const CompareOptions& o) {
+  if (o.print_default) {
+    std::cout << embeddedDefaultExperimentYaml();
+    return 0;
+  }
+  if (o.out.empty()) throw InputError("command line", 0, "--out", "is required");
+  if (o.report_only && (o.fresh || !o.shard.empty())) {
+    throw InputError("command line", 0, "--report-only", "runs nothing: it cannot go with --fresh or --shard");
+  }
+  const std::optional<Shard> shard = o.shard.empty() ? std::nullopt : std::optional<Shard>(parseShard(o.shard));
+  const auto start = std::chrono::steady_clock::now();
+  const Experiment experiment = loadFor(o);
+  const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const std::filesystem::path out(o.out);
+  std::filesystem::create_directories(out);
+  saveExperimentText(o, out);
+  std::cout << "ssf compare: experiment '" << experiment.name << "' (" << experiment.source << "), "
+            << experiment.datasets.size() << " datasets, " << experiment.conditions.size() << " conditions, "
+            << experiment.estimators.size() << " estimators, " << experiment.seeds.size() << " seeds, " << jobs
+            << " jobs\n";
+  for (const SkippedEstimator& s : experiment.skipped_estimators) {
+    std::cout << "  skipping estimator " << s.name << ": " << s.reason << "\n";
+  }
+
+  const auto datasets_start = std::chrono::steady_clock::now();
+  const std::vector<PreparedDataset> datasets = prepareDatasets(experiment, out, jobs);
+  const double datasets_s = secondsSince(datasets_start);
+
+  const auto runs_start = std::chrono::steady_clock::now();
+  Grid grid = planGrid(experiment, datasets, out, o.fresh, shard);
+  if (shard) return runShard(o, *shard, experiment, datasets, grid, jobs);
+  if (o.report_only) requireCompleteCache(experiment, grid);
+  std::cout << "ssf compare: " << grid.runs.size() << " runs, " << grid.runs.size() - grid.pending.size()
+            << " cached or shared, " << grid.pending.size() << " to run\n";
+  executePending(grid, experiment, datasets, jobs);
+  const double runs_s = secondsSince(runs_start);
+
+  const auto report_start = std::chrono::steady_clock::now();
+  const report::ComparisonInput input = comparisonInput(experiment, datasets, grid, jobs);
   report::WriteOptions write_options;
   write_options.render_plots = !o.no_plots;
   write_options.self_contained = o.self_contained;
   report::Document document = report::buildComparisonReport(input);
-  document.machine_dependent.push_back(report::speedSection(input, runTimings(runs, records), jobs));
+  document.machine_dependent.push_back(report::speedSection(input, runTimings(grid.runs, grid.records), jobs));
   const report::WrittenReport written = report::writeReport(document, out, write_options);
   for (const std::string& problem : written.plot_problems) std::cerr << "ssf compare: warning: " << problem << "\n";
   const double report_s = secondsSince(report_start);
 
-  // 4. Timings, separate from the report.
+  // Timings, separate from the report.
   std::size_t cached = 0, failed = 0;
+  for (std::size_t i = 0; i < grid.runs.size(); ++i) {
+    cached += grid.records[i].cached ? 1 : 0;
+    failed += input.runs[i].ok ? 0 : 1;
+  }
   nlohmann::json timings;
   timings["jobs"] = jobs;
   timings["wall_time_s"] = {{"total", secondsSince(start)}, {"datasets", datasets_s}, {"runs", runs_s}, {"report", report_s}};
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    cached += records[i].cached ? 1 : 0;
-    failed += input.runs[i].ok ? 0 : 1;
-    const nlohmann::json& d = records[i].diagnostics;
-    timings["runs"].push_back({{"run", runLabel(experiment, runs[i])},
-                               {"key", runs[i].key},
-                               {"cached", records[i].cached},
-                               {"wall_time_s", records[i].wall_time_s},
-                               {"frames", runs[i].frames},
-                               {"frames_per_second", d.is_object() ? d.value("frames_per_second", 0.0) : 0.0},
-                               {"timings_ms", d.is_object() && d.contains("timings_ms") ? d["timings_ms"] : nlohmann::json()}});
-  }
-  timings["runs_total"] = runs.size();
+  timings["runs"] = runTimingsJson(experiment, grid);
+  timings["runs_total"] = grid.runs.size();
   timings["runs_cached"] = cached;
-  timings["runs_shared"] = shared.size();  // cells answered by another cell's identical run
+  timings["runs_shared"] = grid.shared.size();  // cells answered by another cell's identical run
   timings["runs_failed"] = failed;
   writeFileAtomically(out / "timings.json", [&](std::ostream& s) { s << timings.dump(2) << "\n"; });
 
-  std::cout << "ssf compare: " << runs.size() << " runs (" << cached << " cached, " << failed << " Fail) in "
+  std::cout << "ssf compare: " << grid.runs.size() << " runs (" << cached << " cached, " << failed << " Fail) in "
             << fixed(secondsSince(start), 1) << " s\n"
             << "report: " << written.html.string() << " (" << written.figures.size() << " figures; also "
             << written.markdown.string() << ", " << written.json.string() << ")\n";
@@ -331,6 +427,11 @@ Command registerCompare(CLI::App& app) {
   sub->add_flag("--no-plots", options->no_plots, "Do not render figures with gnuplot");
   sub->add_flag("--self-contained", options->self_contained,
                 "Embed the figures in report.html (one file to send around) instead of linking figures/*.png");
+  sub->add_option("--shard", options->shard,
+                  "K/N: run only the K-th of N round-robin shares of the grid into the shared cache and write no "
+                  "report (one job of a cluster's job array); then --report-only");
+  sub->add_flag("--report-only", options->report_only,
+                "Run nothing: write the report from a complete cache (after every --shard has finished)");
   sub->add_flag("--print-default", options->print_default, "Print the embedded default experiment and exit");
   return {sub, [options] { return runCompare(*options); }};
 }

@@ -264,7 +264,7 @@ std::vector<ConditionSpec> parseSweep(const Context& ctx, const YAML::Node& node
     c.name = name + "@" + rateText(rate);
     c.sweep = name;
     c.intensity = rate;
-    c.intensity_label = is_kind ? "event rate of " + source : "event rate of each " + source + " kind";
+    c.intensity_label = is_kind ? "event rate of " + source : "event rate of each kind of the " + source + " preset";
     if (rate > 0.0) {
       c.degradation = is_kind ? conditionDegradation(source, rate, ctx.source) : scaledPreset(source, rate);
     }

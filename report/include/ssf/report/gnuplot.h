@@ -13,8 +13,8 @@ struct GnuplotOptions {
   int width_px = 960;                  ///< [px] image width
   int height_px = 600;                 ///< [px] image height
   int font_size_pt = 11;               ///< [pt]
-  int panel_width_px = 560;            ///< [px] per panel of a PanelPlot
-  int panel_height_px = 520;           ///< [px] per row of panels
+  int panel_width_px = 680;            ///< [px] per panel of a PanelPlot
+  int panel_height_px = 460;           ///< [px] per row of panels
 };
 
 class GnuplotRenderer {

@@ -35,10 +35,15 @@ struct LinePlot {
   AxisRange x_range;
   AxisRange y_range;
   bool key = true;  ///< false: no legend (a panel whose neighbour carries it)
+  /// Where the legend goes, always outside the data: below (wide plots) or to the right
+  /// (panels side by side, where a legend below would collide with the x label).
+  enum class KeyPlace { kBelow, kRight };
+  KeyPlace key_place = KeyPlace::kBelow;
 };
 
 /// Small multiples: line plots side by side on one canvas (e.g. one panel per estimator
-/// family), `columns` panels per row, under one title.
+/// family), `columns` panels per row, under one title. Panels carry their legend on
+/// their right.
 struct PanelPlot {
   std::string title;
   std::vector<LinePlot> panels;
