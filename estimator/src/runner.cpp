@@ -31,6 +31,8 @@ RunResult runEstimator(Estimator& estimator, const RunnerInput& input, const Run
 
   RunResult result;
   std::size_t next_imu = 0;
+  double load_ms = 0.0;
+  std::size_t loads = 0;
   for (std::size_t f = 0; f < input.frames.size(); ++f) {
     const FrameSlot& slot = input.frames[f];
     // Feed every sample up to the frame and the first one after it (bracketing).
@@ -40,7 +42,12 @@ RunResult runEstimator(Estimator& estimator, const RunnerInput& input, const Run
     FrameInput frame;
     frame.t_ns = slot.t_ns;
     frame.index = slot.index;
-    if (slot.present && input.load_image) frame.image = input.load_image(slot);
+    if (slot.present && input.load_image) {
+      const auto load_start = std::chrono::steady_clock::now();
+      frame.image = input.load_image(slot);
+      load_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - load_start).count();
+      ++loads;
+    }
     estimator.feedFrame(frame);
     if (std::optional<ImuState> state = estimator.currentState()) result.states.push_back(*state);
     if (options.progress) options.progress(f + 1, input.frames.size());
@@ -49,6 +56,8 @@ RunResult runEstimator(Estimator& estimator, const RunnerInput& input, const Run
 
   result.trajectory = estimator.trajectory();
   result.diagnostics = estimator.diagnostics();
+  // Reading and decoding (and degrading) the images is part of every run's cost.
+  if (loads > 0) result.diagnostics.timings_ms["image_load"] = load_ms / static_cast<double>(loads);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -9,6 +9,8 @@
 namespace ssf {
 namespace {
 
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
 // Bilinear sample of a CV_8UC1 image; false outside [0, w-1) x [0, h-1).
 bool sample(const cv::Mat& image, double x, double y, double* value) {
   if (!(x >= 0.0 && y >= 0.0 && x < image.cols - 1 && y < image.rows - 1)) return false;
@@ -21,6 +23,40 @@ bool sample(const cv::Mat& image, double x, double y, double* value) {
   return true;
 }
 
+// Scratch space reused across calls (the tracker calls this for every track of every
+// frame; allocating it each time cost a tenth of the refinement).
+struct Workspace {
+  std::vector<double> grid;  // anchor samples on the (side + 2)^2 grid around anchor_uv
+  std::vector<double> T;     // the template
+  std::vector<Vector6d, Eigen::aligned_allocator<Vector6d>> sd;  // steepest-descent images
+  std::vector<double> diff;  // image minus template, per iteration
+};
+
+Workspace& workspace(int side) {
+  thread_local Workspace w;
+  const std::size_t n = static_cast<std::size_t>(side) * side, m = static_cast<std::size_t>(side + 2) * (side + 2);
+  w.grid.resize(m);
+  w.T.resize(n);
+  w.sd.resize(n);
+  w.diff.resize(n);
+  return w;
+}
+
+/// Samples the anchor once per grid point: every pixel's value and its four neighbours of
+/// the central differences come from the same grid (the corners are never needed). The
+/// coordinates are formed as anchor_uv + offset, offset = pixel +- 1, as the stencil would.
+bool sampleTemplateGrid(const cv::Mat& anchor, const Eigen::Vector2d& anchor_uv, int h, std::vector<double>& grid) {
+  const int g = 2 * h + 3;
+  for (int j = 0; j < g; ++j) {
+    for (int i = 0; i < g; ++i) {
+      const bool corner = (i == 0 || i == g - 1) && (j == 0 || j == g - 1);
+      if (corner) continue;
+      if (!sample(anchor, anchor_uv.x() + (i - h - 1), anchor_uv.y() + (j - h - 1), &grid[j * g + i])) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 AffinePatch refineAffinePatch(const cv::Mat& anchor, const Eigen::Vector2d& anchor_uv, const cv::Mat& image,
@@ -30,25 +66,24 @@ AffinePatch refineAffinePatch(const cv::Mat& anchor, const Eigen::Vector2d& anch
   const int h = options.half_window_px;
   const int side = 2 * h + 1;
   const int n = side * side;
-  // Template and its gradient (central differences of the bilinear samples).
-  std::vector<double> T(static_cast<std::size_t>(n));
-  std::vector<Eigen::Matrix<double, 6, 1>> sd(static_cast<std::size_t>(n));
+  const int g = side + 2;
+  Workspace& w = workspace(side);
+  if (!sampleTemplateGrid(anchor, anchor_uv, h, w.grid)) return out;
+  // Template and its gradient (central differences of the bilinear samples). H is
+  // symmetric: only its lower triangle is accumulated, the part LDLT reads.
   Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
   for (int j = 0, k = 0; j < side; ++j) {
+    const double* row = &w.grid[(j + 1) * g + 1];
     for (int i = 0; i < side; ++i, ++k) {
       const double rx = i - h, ry = j - h;
-      const double x = anchor_uv.x() + rx, y = anchor_uv.y() + ry;
-      double c, xm, xp, ym, yp;
-      if (!sample(anchor, x, y, &c) || !sample(anchor, x - 1.0, y, &xm) || !sample(anchor, x + 1.0, y, &xp) ||
-          !sample(anchor, x, y - 1.0, &ym) || !sample(anchor, x, y + 1.0, &yp)) {
-        return out;
-      }
-      const double gx = 0.5 * (xp - xm), gy = 0.5 * (yp - ym);
-      T[static_cast<std::size_t>(k)] = c;
+      const double gx = 0.5 * (row[i + 1] - row[i - 1]), gy = 0.5 * (row[i + g] - row[i - g]);
+      w.T[static_cast<std::size_t>(k)] = row[i];
       // Warp increment q = r + D r + delta, parameters (D11, D21, D12, D22, delta_x, delta_y).
-      Eigen::Matrix<double, 6, 1>& s = sd[static_cast<std::size_t>(k)];
+      Vector6d& s = w.sd[static_cast<std::size_t>(k)];
       s << gx * rx, gy * rx, gx * ry, gy * ry, gx, gy;
-      H.noalias() += s * s.transpose();
+      for (int c = 0; c < 6; ++c) {
+        for (int r = c; r < 6; ++r) H(r, c) += s(r) * s(c);
+      }
     }
   }
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> solver(H);
@@ -59,27 +94,26 @@ AffinePatch refineAffinePatch(const cv::Mat& anchor, const Eigen::Vector2d& anch
   bool converged = false;
   double sum2 = 0.0;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
-    Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+    Vector6d b = Vector6d::Zero();
     sum2 = 0.0;
     // Brightness offset between the patches removed (mean difference).
-    std::vector<double> diff(static_cast<std::size_t>(n));
     double mean = 0.0;
     for (int j = 0, k = 0; j < side; ++j) {
       for (int i = 0; i < side; ++i, ++k) {
         const Eigen::Vector2d q = centre + A * Eigen::Vector2d(i - h, j - h);
         double v;
         if (!sample(image, q.x(), q.y(), &v)) return out;
-        diff[static_cast<std::size_t>(k)] = v - T[static_cast<std::size_t>(k)];
-        mean += diff[static_cast<std::size_t>(k)];
+        w.diff[static_cast<std::size_t>(k)] = v - w.T[static_cast<std::size_t>(k)];
+        mean += w.diff[static_cast<std::size_t>(k)];
       }
     }
     mean /= n;
     for (int k = 0; k < n; ++k) {
-      const double e = diff[static_cast<std::size_t>(k)] - mean;
-      b.noalias() += sd[static_cast<std::size_t>(k)] * e;
+      const double e = w.diff[static_cast<std::size_t>(k)] - mean;
+      b.noalias() += w.sd[static_cast<std::size_t>(k)] * e;
       sum2 += e * e;
     }
-    const Eigen::Matrix<double, 6, 1> p = solver.solve(b);
+    const Vector6d p = solver.solve(b);
     // Inverse compositional update: W <- W o W(p)^-1, W(p): r -> (I + D) r + delta.
     Eigen::Matrix2d D;
     D << p(0), p(2), p(1), p(3);

@@ -50,6 +50,8 @@ std::optional<OptionProblem> findKltOptionsProblem(const KltOptions& o) {
             o.anchor_pyramid_levels, "in [0, 8]");
   c.require(finite(o.anchor_max_deformation) && o.anchor_max_deformation > 0.0, "anchor_max_deformation",
             o.anchor_max_deformation, "> 0");
+  c.require(o.anchor_max_iterations >= 1, "anchor_max_iterations", o.anchor_max_iterations, ">= 1");
+  c.require(finite(o.anchor_epsilon_px) && o.anchor_epsilon_px > 0.0, "anchor_epsilon_px", o.anchor_epsilon_px, "> 0");
   c.require(finite(o.fb_threshold_px) && o.fb_threshold_px > 0.0, "fb_threshold_px", o.fb_threshold_px, "> 0");
   c.require(finite(o.ransac_threshold_px) && o.ransac_threshold_px > 0.0, "ransac_threshold_px",
             o.ransac_threshold_px, "> 0");

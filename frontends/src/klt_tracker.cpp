@@ -78,8 +78,8 @@ std::vector<std::size_t> KltTracker::refineAgainstAnchors(const FlowPyramid& pyr
   for (std::size_t j = 0; j < kept.size(); ++j) deformations[j] = previous_anchors_[kept[j]].A;
   AffineRefinementOptions affine;
   affine.half_window_px = options_.lk_window_px / 2;
-  affine.max_iterations = options_.lk_max_iterations;
-  affine.epsilon_px = options_.lk_epsilon_px;
+  affine.max_iterations = options_.anchor_max_iterations;
+  affine.epsilon_px = options_.anchor_epsilon_px;
   affine.max_deformation = options_.anchor_max_deformation;
   // Grouped by anchor frame (at most anchor_max_age_frames + 1 groups): one pyramid
   // look-up per group, and one LK call per group for the translation-only refinement.

@@ -48,6 +48,8 @@ std::vector<KltField> kltFields(KltOptions& o) {
       b("anchor_affine", &o.anchor_affine),
       b("anchor_reanchor_on_failure", &o.anchor_reanchor_on_failure),
       d("anchor_max_deformation", &o.anchor_max_deformation),
+      i("anchor_max_iterations", &o.anchor_max_iterations),
+      d("anchor_epsilon_px", &o.anchor_epsilon_px),
       b("forward_backward_check", &o.forward_backward_check),
       d("fb_threshold_px", &o.fb_threshold_px),
       b("ransac", &o.ransac),

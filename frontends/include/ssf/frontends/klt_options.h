@@ -53,6 +53,8 @@ struct KltOptions {
   bool anchor_reanchor_on_failure = false;  ///< where the refinement fails, keep the frame-to-frame position and re-anchor there instead of dropping the track
                                             ///< (measured 60 s 256x128: dropping gives MAV 0.77 % vs 1.21 %, car 1.13 % vs 2.31 %)
   double anchor_max_deformation = 0.5;    ///< affine refinement: drop the track when |A - I| exceeds this (max abs entry) [-], > 0
+  int anchor_max_iterations = 30;         ///< affine refinement: Gauss-Newton iterations [-], >= 1
+  double anchor_epsilon_px = 0.01;        ///< affine refinement: stop once the patch moves less than this [px], > 0
 
   // Outlier rejection.
   bool forward_backward_check = true;   ///< track back from the new frame and compare
