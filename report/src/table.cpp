@@ -211,7 +211,9 @@ std::string toHtml(const Table& table) {
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     const auto& row = table.rows[r];
     out << (ruleBefore(table, r) ? "<tr class=\"group-start\">" : "<tr>");
-    for (std::size_t i = 0; i < row.size(); ++i) out << (i == 0 ? "<td>" : "<td class=\"num\">") << escapeHtml(row[i].text) << "</td>";
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      out << (row[i].number ? "<td class=\"num\">" : "<td>") << escapeHtml(row[i].text) << "</td>";
+    }
     out << "</tr>\n";
   }
   out << "</tbody>\n</table>\n";

@@ -50,9 +50,11 @@ class ScratchDir {
 };
 std::atomic<unsigned> ScratchDir::counter_{0};
 
-const char* kStyle = R"(body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
-table{border-collapse:collapse;margin:1em 0}caption{font-weight:bold;text-align:left;padding:.3em 0}
-th,td{border:1px solid #bbb;padding:.25em .6em}th{background:#eee}td.num{text-align:right;font-variant-numeric:tabular-nums}
+// Wide tables (the headline, Tables 2-4) scroll sideways instead of wrapping every name.
+const char* kStyle = R"(body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}
+table{border-collapse:collapse;margin:1em 0;font-size:.85em;display:block;overflow-x:auto;max-width:100%}
+caption{font-weight:bold;text-align:left;padding:.3em 0}
+th,td{border:1px solid #bbb;padding:.2em .5em;white-space:nowrap}th{background:#eee}td.num{text-align:right;font-variant-numeric:tabular-nums}
 tr.group-start td{border-top:2px solid #555}
 p.note{font-size:.9em;color:#555}figure{margin:1.5em 0}figcaption{font-size:.9em;color:#444}
 img{max-width:100%;height:auto;border:1px solid #ddd}.warning{background:#fff3cd;border:1px solid #e0c060;padding:.5em 1em})";
