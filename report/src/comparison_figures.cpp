@@ -32,7 +32,7 @@ Series reference(const std::vector<Eigen::Vector3d>& p_W_gt) {
 }
 
 /// A figure from per-family panels: one panel alone is a plain line plot.
-Plot panelsOrPlot(std::string title, std::vector<LinePlot> panels) {
+Plot panelsOrPlot(std::string title, std::vector<LinePlot> panels, int panel_height_px = 0) {
   if (panels.size() == 1) {
     panels.front().title = title + " — " + panels.front().title;
     return panels.front();
@@ -41,6 +41,7 @@ Plot panelsOrPlot(std::string title, std::vector<LinePlot> panels) {
   plot.title = std::move(title);
   plot.columns = panels.size();
   plot.panels = std::move(panels);
+  plot.panel_height_px = panel_height_px;
   return plot;
 }
 
@@ -66,6 +67,7 @@ std::optional<Figure> trajectoryFigure(const ComparisonInput& input, const Cells
     LinePlot panel;
     panel.title = family;
     panel.equal_axes = true;
+    panel.key_place = LinePlot::KeyPlace::kBelow;  // a top view is often tall: its legend goes under it
     panel.x_label = std::string(kAxisNames[0]) + " [m]";
     panel.y_label = std::string(kAxisNames[1]) + " [m]";
     for (std::size_t e = 0; e < input.estimators.size(); ++e) {
@@ -92,7 +94,7 @@ std::optional<Figure> trajectoryFigure(const ComparisonInput& input, const Cells
   if (!leaving.empty()) caption += " Partly outside the frame:" + joined(leaving) + ".";
   if (!failed.empty()) caption += " Not drawn (Fail):" + joined(failed) + ".";
   return Figure{safeId("traj_" + input.datasets[d].name + "_" + input.conditions[c].name), caption,
-                panelsOrPlot(input.datasets[d].name + " — " + input.conditions[c].name, std::move(panels))};
+                panelsOrPlot(input.datasets[d].name + " — " + input.conditions[c].name, std::move(panels), 720)};
 }
 
 /// The clean condition of `dataset` when there is one, else its first.

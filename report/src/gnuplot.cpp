@@ -133,26 +133,28 @@ std::string seriesItem(const Series& s, const fs::path& data_file) {
   return item + " title " + quote(s.name);
 }
 
-/// Bottom margin [character heights] for a legend of `entries` below the x axis (three
-/// entries a row) and `extra` lines of slanted tic labels.
-int belowKeyMargin(std::size_t entries, int extra) { return 5 + extra + static_cast<int>((entries + 2) / 3); }
+/// Bottom margin [character heights] for a legend of `entries` below the x axis (at least
+/// two entries a row) and `extra` lines of slanted tic labels.
+int belowKeyMargin(std::size_t entries, int extra) { return 5 + extra + static_cast<int>((entries + 1) / 2); }
 
 /// Settings and the plot command of one line plot (a whole figure or one panel); every
 /// setting a previous panel may have changed is set again.
 void writeLinePlot(std::ostream& gp, const LinePlot& line, const fs::path& work_dir, std::size_t panel,
-                   bool key_right) {
+                   bool in_panels) {
+  const bool key_right = line.key_place == LinePlot::KeyPlace::kRight ||
+                         (in_panels && line.key_place == LinePlot::KeyPlace::kAuto);
   gp << "set title " << quote(line.title) << "\n";
   gp << "set xlabel " << quote(line.x_label) << "\n";
   gp << "set ylabel " << quote(line.y_label) << "\n";
   if (!line.key) {
     gp << "unset key\n";
-  } else if (key_right || line.key_place == LinePlot::KeyPlace::kRight) {
+  } else if (key_right) {
     gp << "set key outside right top vertical box\n";
   } else {
     // A legend below needs room of its own, or gnuplot draws it over the x label.
     gp << "set key below horizontal box\nset bmargin " << belowKeyMargin(line.series.size(), 0) << "\n";
   }
-  if (!line.key || key_right || line.key_place == LinePlot::KeyPlace::kRight) gp << "set bmargin\n";
+  if (!line.key || key_right) gp << "set bmargin\n";
   gp << (line.equal_axes ? "set size ratio -1\n" : "set size noratio\n");
   gp << "set xrange " << range(line.x_range) << "\nset yrange " << range(line.y_range) << "\n";
   std::vector<std::string> items;
@@ -210,7 +212,8 @@ std::string GnuplotRenderer::script(const Plot& plot, const fs::path& png_path, 
     const std::size_t columns = std::max<std::size_t>(1, std::min(panels->columns, panels->panels.size()));
     const std::size_t rows = (panels->panels.size() + columns - 1) / columns;
     width = static_cast<int>(columns) * options_.panel_width_px;
-    height = static_cast<int>(std::max<std::size_t>(1, rows)) * options_.panel_height_px;
+    const int row_height = panels->panel_height_px > 0 ? panels->panel_height_px : options_.panel_height_px;
+    height = static_cast<int>(std::max<std::size_t>(1, rows)) * row_height;
   }
   std::ostringstream gp;
   gp << "set terminal " << (terminal_.empty() ? std::string("pngcairo") : terminal_) << " size " << width << ","

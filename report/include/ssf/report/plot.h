@@ -35,10 +35,11 @@ struct LinePlot {
   AxisRange x_range;
   AxisRange y_range;
   bool key = true;  ///< false: no legend (a panel whose neighbour carries it)
-  /// Where the legend goes, always outside the data: below (wide plots) or to the right
-  /// (panels side by side, where a legend below would collide with the x label).
-  enum class KeyPlace { kBelow, kRight };
-  KeyPlace key_place = KeyPlace::kBelow;
+  /// Where the legend goes, always outside the data: kAuto is below a plot of its own and
+  /// to the right of a panel (side by side, the room is beside it); tall top views in
+  /// panels ask for kBelow.
+  enum class KeyPlace { kAuto, kBelow, kRight };
+  KeyPlace key_place = KeyPlace::kAuto;
 };
 
 /// Small multiples: line plots side by side on one canvas (e.g. one panel per estimator
@@ -48,6 +49,7 @@ struct PanelPlot {
   std::string title;
   std::vector<LinePlot> panels;
   std::size_t columns = 3;
+  int panel_height_px = 0;  ///< [px] per row; 0 = the renderer's default
 };
 
 /// Grouped bars: one cluster per category, one bar per group inside it.
