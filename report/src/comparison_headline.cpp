@@ -46,6 +46,23 @@ std::optional<FamilyBest> bestOf(const ComparisonInput& input, const Cells& cell
   return best;
 }
 
+std::vector<FamilyBest> familyBests(const ComparisonInput& input, const Cells& cells, std::size_t d, std::size_t c) {
+  std::vector<FamilyBest> bests;
+  for (const std::string& family : familiesOf(input)) {
+    if (const std::optional<FamilyBest> b = bestOf(input, cells, d, c, family)) bests.push_back(*b);
+  }
+  return bests;
+}
+
+/// The family best with the lowest error, nullptr when every one failed.
+const FamilyBest* leaderOf(const std::vector<FamilyBest>& bests) {
+  const FamilyBest* leader = nullptr;
+  for (const FamilyBest& b : bests) {
+    if (std::isfinite(b.t_m) && (leader == nullptr || b.t_m < leader->t_m)) leader = &b;
+  }
+  return leader;
+}
+
 std::string significant(double value) {
   char text[32];
   std::snprintf(text, sizeof(text), "%.3g", value);
@@ -72,14 +89,8 @@ std::string comparedWith(double t, double other) {
 
 /// "under all, hybrid-hard (hybrid) leads with 0.05 m, 31 % lower than the best classical (msckf, 0.072 m)".
 std::string conditionClause(const ComparisonInput& input, const Cells& cells, std::size_t d, std::size_t c) {
-  std::vector<FamilyBest> bests;
-  for (const std::string& family : familiesOf(input)) {
-    if (const std::optional<FamilyBest> b = bestOf(input, cells, d, c, family)) bests.push_back(*b);
-  }
-  const FamilyBest* winner = nullptr;
-  for (const FamilyBest& b : bests) {
-    if (std::isfinite(b.t_m) && (winner == nullptr || b.t_m < winner->t_m)) winner = &b;
-  }
+  const std::vector<FamilyBest> bests = familyBests(input, cells, d, c);
+  const FamilyBest* winner = leaderOf(bests);
   const std::string& condition = input.conditions[c].name;
   if (winner == nullptr) return "under " + condition + ", every estimator failed";
   const ComparisonEstimator& w = input.estimators[winner->estimator];
@@ -129,14 +140,8 @@ std::string singleKindClause(const ComparisonInput& input, const Cells& cells, s
                              const std::vector<std::size_t>& kinds) {
   std::map<std::string, std::size_t> leads;
   for (std::size_t c : kinds) {
-    const FamilyBest* winner = nullptr;
-    std::vector<FamilyBest> bests;
-    for (const std::string& family : familiesOf(input)) {
-      if (const std::optional<FamilyBest> b = bestOf(input, cells, d, c, family)) bests.push_back(*b);
-    }
-    for (const FamilyBest& b : bests) {
-      if (std::isfinite(b.t_m) && (winner == nullptr || b.t_m < winner->t_m)) winner = &b;
-    }
+    const std::vector<FamilyBest> bests = familyBests(input, cells, d, c);
+    const FamilyBest* winner = leaderOf(bests);
     if (winner != nullptr) ++leads[input.estimators[winner->estimator].family];
   }
   std::string text = "; of the " + std::to_string(kinds.size()) + " single-kind degradations";
