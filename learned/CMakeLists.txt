@@ -11,7 +11,7 @@ if(SSF_WITH_TORCH)
       src/network.cpp
       src/archive_format.cpp
       src/checkpoint.cpp
-      src/training_device.cpp
+      src/torch_device.cpp
       src/learning_rate_schedule.cpp
       src/trainer.cpp
       src/learned_frontend.cpp

@@ -16,7 +16,7 @@
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/estimator/input_error.h"
 #include "ssf/learned/flow_pretraining.h"
-#include "training_device.h"
+#include "torch_device.h"
 
 namespace ssf::learned {
 namespace {
@@ -109,7 +109,7 @@ FlowPretrainResult pretrainEncoderOnFlow(const FlowPretrainRequest& request) {
   if (request.train_data.empty()) throw InputError("command line", 0, "--data", "no training data given");
   if (request.val_data.empty()) throw InputError("command line", 0, "--val", "no validation data given");
   if (request.batch_pairs < 1) throw InputError("command line", 0, "--batch", "must be at least 1");
-  const torch::Device device = trainingDevice(request.device);
+  const torch::Device device = torchDevice(request.device);
   torch::set_num_threads(training.threads);
   torch::manual_seed(training.seed);
   auto log = [&request](const std::string& line) {

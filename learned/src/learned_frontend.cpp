@@ -14,6 +14,7 @@
 #include "mirror_augmentation.h"
 #include "network.h"
 #include "preprocessing.h"
+#include "torch_device.h"
 #include "ssf/estimator/so3.h"
 
 namespace ssf::learned {
@@ -39,9 +40,11 @@ class LearnedFrontend final : public RelativePoseSource {
       : model_(std::move(model)),
         options_(options),
         mirror_(options.T_B_C, options.T_B_I),
-        mirror_averaging_(options.mirror_averaging.value_or(model_.config.training.mirror_probability > 0.0)) {
+        mirror_averaging_(options.mirror_averaging.value_or(model_.config.training.mirror_probability > 0.0)),
+        device_(torchDevice(options.device)) {
     torch::set_num_threads(std::max(1, options.threads));
     if (!options.deterministic_masks) torch::manual_seed(options.seed);
+    model_.net->to(device_);
     model_.net->eval();
   }
 
@@ -81,7 +84,10 @@ class LearnedFrontend final : public RelativePoseSource {
           0);
     }
     const MaskMode mode = options_.deterministic_masks ? MaskMode::kDeterministic : MaskMode::kStochastic;
-    auto [fused, mask] = model_.net->encodePairs(pair, imu_tensor, network.fusion.temperature_end, mode);
+    // Inputs go to the network's device; the LSTM state and the window stay there.
+    auto [fused, mask] =
+        model_.net->encodePairs(pair.to(device_), imu_tensor.to(device_), network.fusion.temperature_end, mode);
+    mask = mask.to(torch::kCPU);
     torch::Tensor pose, logvar;
     const bool carry = !network.regressor.bidirectional && network.regressor.streaming == "carry";
     if (carry) {
@@ -98,9 +104,10 @@ class LearnedFrontend final : public RelativePoseSource {
       logvar = lv.select(1, lv.size(1) - 1);
     }
     // [B, 6] in physical units, B = 1 or 2 (mirror averaging).
-    const torch::Tensor physical = model_.net->denormalizePose(pose).to(torch::kFloat64).contiguous();
-    const torch::Tensor variances =
-        (torch::exp(logvar.clamp(-30.0, 30.0)) * model_.net->targetStd().pow(2)).to(torch::kFloat64).contiguous();
+    const torch::Tensor physical = model_.net->denormalizePose(pose).to(torch::kCPU, torch::kFloat64).contiguous();
+    const torch::Tensor variances = (torch::exp(logvar.clamp(-30.0, 30.0)) * model_.net->targetStd().pow(2))
+                                        .to(torch::kCPU, torch::kFloat64)
+                                        .contiguous();
     std::array<double, 6> v{}, var{};
     for (int i = 0; i < 6; ++i) {
       v[i] = physical[0][i].item<double>();
@@ -173,6 +180,7 @@ class LearnedFrontend final : public RelativePoseSource {
   LearnedFrontendOptions options_;
   MirrorAugmentation mirror_;
   bool mirror_averaging_ = false;
+  torch::Device device_;
   std::vector<ImuSample> imu_;
   std::optional<cv::Mat> previous_;
   bool previous_missing_ = false;

@@ -19,7 +19,7 @@
 #include "ssf/estimator/input_error.h"
 #include "ssf/learned/training.h"
 #include "training_data.h"
-#include "training_device.h"
+#include "torch_device.h"
 
 namespace ssf::learned {
 namespace {
@@ -194,7 +194,7 @@ TrainResult trainNetwork(const TrainRequest& request) {
   const TrainingConfig& training = config.training;
   if (request.train_data.empty()) throw InputError("command line", 0, "--data", "no training data given");
   if (request.val_data.empty()) throw InputError("command line", 0, "--val", "no validation data given");
-  const torch::Device device = trainingDevice(request.device);
+  const torch::Device device = torchDevice(request.device);
   torch::set_num_threads(training.threads);
   torch::manual_seed(training.seed);
   auto log = [&request](const std::string& line) {

@@ -42,6 +42,7 @@ struct RunOptions {
   std::string diagnostics;              ///< diagnostics JSON; empty = not written
   std::string model;                    ///< learned model file; empty = shipped default
   std::string estimator_config;         ///< estimator YAML; empty = defaults
+  std::string device = "cpu";           ///< where a learned network runs: cpu | cuda
   std::string measurements;             ///< per-frame learned measurements CSV; empty = not written
   std::string replay_measurements;      ///< hybrid-replay: recorded measurements CSV to feed
   std::string states;                   ///< per-frame state CSV (velocity, biases); empty = not written
@@ -85,6 +86,7 @@ int runRun(const RunOptions& options) {
   request.estimator.frontend_config = options.frontend_config;
   request.estimator.model = options.model;
   request.estimator.estimator_config = options.estimator_config;
+  request.estimator.device = options.device;
   request.estimator.replay_measurements = options.replay_measurements;
   request.degradation = degradation;
   request.initialize_from_ground_truth = from_ground_truth;
@@ -157,6 +159,9 @@ Command registerRun(CLI::App& app) {
                   "(neural-* and imu-dead-reckoning do not estimate biases: theirs stay at the start values)");
   sub->add_option("--model", options->model, "Learned model file (default: the shipped weights for the estimator)")
       ->check(CLI::ExistingFile);
+  sub->add_option("--device", options->device,
+                  "Where learned estimators run their network: cpu | cuda (a CUDA build of libtorch)")
+      ->check(CLI::IsMember({"cpu", "cuda"}));
   sub->add_option("--estimator-config", options->estimator_config, "Estimator YAML (config/estimators/)")
       ->check(CLI::ExistingFile);
   sub->add_option("--measurements", options->measurements,

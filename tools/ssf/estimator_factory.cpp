@@ -176,6 +176,7 @@ LoadedFrontend loadFrontend(const EstimatorRequest& request, const Sequence& seq
   frontend.time_offset_ns = sequence.cameras.front().calibration.time_offset_ns;
   frontend.T_B_C = sequence.cameras.front().calibration.T_B_C;
   frontend.T_B_I = sequence.imu_calibration.T_B_I;
+  frontend.device = request.device;
   loaded.source = learned::loadLearnedFrontend(loaded.model, frontend);
   return loaded;
 }

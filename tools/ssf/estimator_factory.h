@@ -20,6 +20,7 @@ struct EstimatorRequest {
   std::string model;             ///< learned model file; empty = the shipped default for the name
   std::string estimator_config;  ///< estimator YAML (optimizer, MSCKF options); empty = defaults
   std::string replay_measurements;  ///< hybrid-replay: recorded learned measurements CSV (`ssf run --measurements`)
+  std::string device = "cpu";    ///< learned estimators: where the network runs (cpu | cuda)
   bool verbose = true;           ///< print effective configs to stdout
 };
 

@@ -29,6 +29,9 @@ namespace ssf::learned {
 
 struct LearnedFrontendOptions {
   int threads = 1;                    ///< torch intra-op threads (process-wide setting)
+  /// Where the network runs: cpu | cuda (a CUDA build of libtorch with a usable GPU;
+  /// loadLearnedFrontend throws InputError naming --device otherwise).
+  std::string device = "cpu";
   bool deterministic_masks = true;    ///< hard fusion: argmax at test time (false: Gumbel noise, random runs)
   std::int64_t time_offset_ns = 0;    ///< td: t_imu = t_cam + td [ns]
   std::uint64_t seed = 0;             ///< Gumbel noise seed when deterministic_masks is false

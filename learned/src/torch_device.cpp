@@ -1,10 +1,10 @@
-#include "training_device.h"
+#include "torch_device.h"
 
 #include "ssf/estimator/input_error.h"
 
 namespace ssf::learned {
 
-torch::Device trainingDevice(const std::string& name) {
+torch::Device torchDevice(const std::string& name) {
   if (name != "cpu" && name != "cuda") {
     throw InputError("command line", 0, "--device", "must be cpu or cuda, got '" + name + "'");
   }
