@@ -53,6 +53,8 @@ std::vector<Table> perKindTables(const ComparisonInput& input, const Cells& cell
 std::vector<Table> perProfileTables(const ComparisonInput& input, const Cells& cells);    // Tables 2-4
 Table familyTable(const ComparisonInput& input, const Cells& cells);                      // Table 5
 Table failuresTable(const ComparisonInput& input);
+/// Runs that finished after re-initializing, with the estimator's reasons.
+Table degradedTable(const ComparisonInput& input);
 Table robustnessTable(const ComparisonInput& input, const Cells& cells, std::size_t condition);
 std::vector<Table> perLabelTables(const ComparisonInput& input, const Cells& cells, std::size_t condition);
 

@@ -37,9 +37,10 @@ nlohmann::json dataOf(const ComparisonInput& input) {
                           {"condition", input.conditions[r.condition].name},
                           {"estimator", input.estimators[r.estimator].label},
                           {"seed", r.seed},
-                          {"status", r.ok ? "ok" : "Fail"},
+                          {"status", !r.ok ? "Fail" : r.resets > 0 ? "degraded" : "ok"},
                           {"reason", r.reason},
-                          {"resets", r.resets}};
+                          {"resets", r.resets},
+                          {"reset_reasons", r.reset_reasons}};
     if (r.ok) {
       run["paper_t_mae_m"] = number(r.t_mae_m);
       run["paper_r_mae_deg"] = number(r.r_mae_deg);
@@ -107,6 +108,12 @@ Section failures(const ComparisonInput& input, const Cells& cells) {
     s.tables.push_back(comparison::robustnessTable(input, cells, all));
   }
   if (failed > 0) s.tables.push_back(comparison::failuresTable(input));
+  std::size_t degraded = 0;
+  for (const ComparisonRun& r : input.runs) degraded += r.ok && r.resets > 0 ? 1 : 0;
+  s.paragraphs.push_back(degraded == 0 ? "No run that finished re-initialized on the way."
+                                       : std::to_string(degraded) + " of the runs that finished re-initialized on the "
+                                                                    "way (degraded); they are listed below.");
+  if (degraded > 0) s.tables.push_back(comparison::degradedTable(input));
   return s;
 }
 

@@ -130,10 +130,17 @@ std::vector<std::size_t> familyRules(const std::vector<std::string>& row_familie
 
 namespace {
 
+/// " (1/2 Fail)", " (2 resets)", " (1/2 Fail; 1 reset)": a cell never looks plainly ok
+/// when a seed failed or a successful run re-initialized (a degraded run).
 std::string failSuffix(const CellRuns& cell) {
   const std::size_t failed = cell.runs.size() - cell.ok();
-  if (failed == 0) return "";
-  return " (" + std::to_string(failed) + "/" + std::to_string(cell.runs.size()) + " Fail)";
+  std::size_t resets = 0;
+  for (const ComparisonRun* r : cell.runs) resets += r->ok ? r->resets : 0;
+  std::vector<std::string> parts;
+  if (failed > 0) parts.push_back(std::to_string(failed) + "/" + std::to_string(cell.runs.size()) + " Fail");
+  if (resets > 0) parts.push_back(std::to_string(resets) + (resets == 1 ? " reset" : " resets"));
+  if (parts.empty()) return "";
+  return " (" + parts.front() + (parts.size() > 1 ? "; " + parts.back() : std::string()) + ")";
 }
 
 }  // namespace
@@ -318,6 +325,22 @@ Table failuresTable(const ComparisonInput& input) {
   }
   t.note = "A run fails when the estimator throws, never initializes, produces a non-finite pose, loses most "
            "frames, or diverges (ATE beyond the experiment's fraction of the path length).";
+  return t;
+}
+
+Table degradedTable(const ComparisonInput& input) {
+  Table t;
+  t.id = "degraded";
+  t.title = "Degraded runs: finished, but re-initialized on the way";
+  t.columns = {"dataset", "condition", "estimator", "seed", "resets", "what the estimator reported"};
+  for (const ComparisonRun& run : input.runs) {
+    if (!run.ok || run.resets == 0) continue;
+    t.rows.push_back({input.datasets[run.dataset].name, input.conditions[run.condition].name,
+                      input.estimators[run.estimator].label, std::to_string(run.seed),
+                      Cell(static_cast<double>(run.resets), 0), run.reset_reasons.empty() ? "–" : run.reset_reasons});
+  }
+  t.note = "Their numbers count in the tables, marked \"(N resets)\"; more re-initializations than the experiment's "
+           "failure.max_resets_per_minute (one is always allowed in a sequence shorter than a minute) make a run Fail.";
   return t;
 }
 

@@ -100,6 +100,26 @@ TEST(ComparisonHeadline, SentenceComparesFamiliesAndNamesFailuresAndResets) {
   EXPECT_EQ(doc.data["headline"]["rows"].size(), 2u);
 }
 
+TEST(ComparisonHeadline, ADegradedRunIsMarkedEverywhereAndListed) {
+  ComparisonInput in = threeFamilies();
+  in.runs[1].reset_reasons = "visual-inertial divergence";  // optimizer-classical, normal: 2 resets
+  const Document doc = buildComparisonReport(in);
+  bool marked = false, listed = false;
+  for (const Section& s : doc.sections) {
+    for (const Table& t : s.tables) {
+      if (t.id == "table2_car") marked = t.rows[1][1].text == "0.0300 (2 resets)";
+      if (t.id == "degraded") {
+        ASSERT_EQ(t.rows.size(), 2u);  // normal (2 resets) and all seed 1 (1 reset)
+        listed = t.rows[0][2].text == "optimizer-classical" && t.rows[0][5].text == "visual-inertial divergence";
+      }
+    }
+  }
+  EXPECT_TRUE(marked);
+  EXPECT_TRUE(listed);
+  EXPECT_EQ(doc.data["runs"][1]["status"], "degraded");
+  EXPECT_EQ(doc.data["runs"][0]["status"], "ok");
+}
+
 ComparisonInput withSweep() {
   ComparisonInput in = threeFamilies();
   // Sweep "occ" at 0 (clean), 0.2 and 0.5; msckf fails every seed at 0.5.

@@ -184,6 +184,21 @@ TEST(CompareExperiment, DuplicateNamesAreRejected) {
   EXPECT_NE(e.problem().find("duplicate"), std::string::npos);
 }
 
+TEST(CompareExperiment, ResetsBeyondTheRateFailTheRun) {
+  FailureCriteria failure;  // at most 1 per minute, one always allowed
+  EXPECT_EQ(resetFailure(0, 20.0, failure), "");
+  EXPECT_EQ(resetFailure(1, 20.0, failure), "");  // degraded, not Fail
+  EXPECT_EQ(resetFailure(2, 20.0, failure), "re-initialized 2 times in 20.0 s (more than 1 per minute)");
+  EXPECT_EQ(resetFailure(3, 180.0, failure), "");  // 1 per minute over 3 minutes
+  EXPECT_NE(resetFailure(4, 180.0, failure), "");
+  failure.max_resets_per_minute = 0.0;  // any reset fails
+  EXPECT_NE(resetFailure(1, 600.0, failure), "");
+  const Experiment x = parse(std::string(kMinimal) + "failure: {max_resets_per_minute: 0.5}\n");
+  EXPECT_DOUBLE_EQ(x.failure.max_resets_per_minute, 0.5);
+  EXPECT_EQ(errorOf(std::string(kMinimal) + "failure: {max_resets_per_minute: -1}\n").field(),
+            "failure.max_resets_per_minute");
+}
+
 TEST(CompareShard, ParsesKOfNAndDealsRunsRoundRobin) {
   const Shard s = parseShard("2/3");
   EXPECT_EQ(s.index, 2u);

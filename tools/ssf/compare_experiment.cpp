@@ -460,11 +460,23 @@ Experiment parseExperiment(const std::string& yaml_text, const std::string& sour
   if (root["failure"]) {
     const YAML::Node f = root["failure"];
     if (!f.IsMap()) ctx.fail(f, "failure", "must be a map");
-    checkKeys(ctx, f, "failure", {"min_pose_coverage", "max_ate_over_path"});
+    checkKeys(ctx, f, "failure", {"min_pose_coverage", "max_ate_over_path", "max_resets_per_minute"});
     if (f["min_pose_coverage"]) x.failure.min_pose_coverage = number(ctx, f["min_pose_coverage"], "failure.min_pose_coverage", 0.0, 1.0);
     if (f["max_ate_over_path"]) x.failure.max_ate_over_path = number(ctx, f["max_ate_over_path"], "failure.max_ate_over_path", 0.0, 1e6);
+    if (f["max_resets_per_minute"]) {
+      x.failure.max_resets_per_minute = number(ctx, f["max_resets_per_minute"], "failure.max_resets_per_minute", 0.0, 1e6);
+    }
   }
   return x;
+}
+
+std::string resetFailure(std::size_t resets, double span_s, const FailureCriteria& failure) {
+  const double allowed = failure.max_resets_per_minute * std::max(1.0, span_s / 60.0);
+  if (static_cast<double>(resets) <= allowed) return "";
+  char text[160];
+  std::snprintf(text, sizeof(text), "re-initialized %zu times in %.1f s (more than %g per minute)", resets, span_s,
+                failure.max_resets_per_minute);
+  return text;
 }
 
 Experiment loadExperiment(const std::filesystem::path& path, const std::vector<std::string>& registered) {

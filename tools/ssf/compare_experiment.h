@@ -62,7 +62,16 @@ struct SkippedEstimator {
 struct FailureCriteria {
   double min_pose_coverage = 0.9;      ///< [0, 1] fewer frames with a pose than this fraction: Fail
   double max_ate_over_path = 0.5;      ///< [-] ATE RMSE above this fraction of the path length: Fail (diverged)
+  /// [1/min] more re-initializations than this per minute of sequence (one is always
+  /// allowed in a shorter one): Fail; fewer but any: the run is "degraded", marked in
+  /// every table and listed with the estimator's reasons.
+  double max_resets_per_minute = 1.0;
 };
+
+/// "re-initialized 3 times in 20.0 s (more than 1 per minute)" when `resets` over a
+/// sequence of `span_s` seconds break `failure`'s rule (at most max_resets_per_minute per
+/// minute, one always allowed in a shorter sequence), else "".
+std::string resetFailure(std::size_t resets, double span_s, const FailureCriteria& failure);
 
 struct Experiment {
   std::string name = "experiment";

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <exception>
 
+#include <nlohmann/json.hpp>
+
 #include "compare_baselines.h"
 #include "ssf/datasets/trajectory.h"
 #include "ssf/evaluation/evaluate.h"
@@ -20,6 +22,27 @@ std::string percent(double fraction) {
   return text;
 }
 
+/// The estimator's own words for its re-initializations (distinct, at most three).
+std::string resetReasons(const nlohmann::json& diagnostics) {
+  std::vector<std::string> reasons;
+  if (diagnostics.is_object() && diagnostics.contains("failure_events") && diagnostics["failure_events"].is_array()) {
+    for (const nlohmann::json& event : diagnostics["failure_events"]) {
+      const std::string reason = event.value("reason", std::string());
+      if (!reason.empty() && std::find(reasons.begin(), reasons.end(), reason) == reasons.end()) reasons.push_back(reason);
+    }
+  }
+  std::string text;
+  for (std::size_t i = 0; i < reasons.size() && i < 3; ++i) text += (i ? "; " : "") + reasons[i];
+  if (reasons.size() > 3) text += "; ...";
+  return text;
+}
+
+/// [s] from the first to the last camera frame.
+double cameraSpanSeconds(const Sequence& sequence) {
+  const auto& frames = sequence.cameras.front().frames;
+  return frames.size() < 2 ? 0.0 : nsToSeconds(frames.back().t_ns - frames.front().t_ns);
+}
+
 }  // namespace
 
 report::ComparisonRun scoreRun(const RunSpec& run, const RunRecord& record, const Experiment& experiment,
@@ -30,6 +53,7 @@ report::ComparisonRun scoreRun(const RunSpec& run, const RunRecord& record, cons
   out.estimator = run.estimator;
   out.seed = run.seed;
   if (record.diagnostics.is_object()) out.resets = record.diagnostics.value("failures", std::size_t{0});
+  out.reset_reasons = resetReasons(record.diagnostics);
   if (!record.ok) {
     out.reason = record.reason;
     return out;
@@ -73,6 +97,10 @@ report::ComparisonRun scoreRun(const RunSpec& run, const RunRecord& record, cons
       std::snprintf(text, sizeof(text), "diverged: ATE RMSE %.2f m over a %.1f m path", out.ate_rmse_m, out.path_length_m);
       out.ok = false;
       out.reason = text;
+    } else if (const std::string why = resetFailure(out.resets, cameraSpanSeconds(sequence), experiment.failure);
+               !why.empty()) {
+      out.ok = false;
+      out.reason = why + (out.reset_reasons.empty() ? "" : ": " + out.reset_reasons);
     }
     if (keep_figures && out.ok) {
       report::RunFigureData figures;

@@ -65,7 +65,8 @@ struct ComparisonRun {
   double r_rel_deg_per_100m = 0.0;  ///< KITTI [deg/100 m]
   double pose_coverage = 0.0;  ///< [0, 1] frames with an associated pose
   double path_length_m = 0.0;  ///< [m] ground-truth path over the associated poses
-  std::size_t resets = 0;      ///< estimator failure events it recovered from
+  std::size_t resets = 0;      ///< estimator failure events it recovered from (re-initializations)
+  std::string reset_reasons;   ///< what the estimator said when it reset (distinct, "; "-joined)
   /// Degradation group ("clean", "occlusion", ...) -> (t MAE [m], r MAE [deg]).
   std::map<std::string, std::pair<double, double>> by_label;
   std::optional<RunFigureData> figures;
