@@ -28,6 +28,8 @@ klt:
   anchor_affine: true                # affine patch warp instead of translation-only LK
   anchor_reanchor_on_failure: false  # true: keep failed refinements at the frame-to-frame position
   anchor_max_deformation: 0.5        # max |A - I| of the affine warp
+  anchor_max_iterations: 30          # affine refinement: Gauss-Newton iterations
+  anchor_epsilon_px: 0.01            # [px] affine refinement: stop below this step
   # outlier rejection
   forward_backward_check: true
   fb_threshold_px: 0.5       # [px]

@@ -35,6 +35,8 @@ TEST(KltOptions, EachOutOfRangeFieldIsNamed) {
       {"anchor_max_correction_px", [](KltOptions& o) { o.anchor_max_correction_px = 0.0; }},
       {"anchor_pyramid_levels", [](KltOptions& o) { o.anchor_pyramid_levels = 9; }},
       {"anchor_max_deformation", [](KltOptions& o) { o.anchor_max_deformation = -1.0; }},
+      {"anchor_max_iterations", [](KltOptions& o) { o.anchor_max_iterations = 0; }},
+      {"anchor_epsilon_px", [](KltOptions& o) { o.anchor_epsilon_px = 0.0; }},
       {"fb_threshold_px", [](KltOptions& o) { o.fb_threshold_px = std::nan(""); }},
       {"ransac_threshold_px", [](KltOptions& o) { o.ransac_threshold_px = 0.0; }},
       {"ransac_confidence", [](KltOptions& o) { o.ransac_confidence = 1.0; }},

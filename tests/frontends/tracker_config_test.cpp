@@ -55,6 +55,8 @@ TEST(TrackerConfig, RoundTripsEveryField) {
   k.anchor_affine = false;
   k.anchor_reanchor_on_failure = true;
   k.anchor_max_deformation = 0.3;
+  k.anchor_max_iterations = 12;
+  k.anchor_epsilon_px = 0.02;
   const std::string text = toYaml(options);
   const FeatureTrackerOptions back = parseFeatureTrackerOptions(text, "round_trip");
   EXPECT_EQ(toYaml(back), text);
@@ -68,6 +70,8 @@ TEST(TrackerConfig, RoundTripsEveryField) {
   EXPECT_DOUBLE_EQ(back.klt.anchor_max_correction_px, 0.6);
   EXPECT_TRUE(back.klt.anchor_reanchor_on_failure);
   EXPECT_DOUBLE_EQ(back.klt.anchor_max_deformation, 0.3);
+  EXPECT_EQ(back.klt.anchor_max_iterations, 12);
+  EXPECT_DOUBLE_EQ(back.klt.anchor_epsilon_px, 0.02);
 }
 
 TEST(TrackerConfig, AbsentFieldsKeepDefaults) {
