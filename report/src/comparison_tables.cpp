@@ -324,7 +324,8 @@ Table failuresTable(const ComparisonInput& input) {
                       input.estimators[run.estimator].label, std::to_string(run.seed), run.reason});
   }
   t.note = "A run fails when the estimator throws, never initializes, produces a non-finite pose, loses most "
-           "frames, or diverges (ATE beyond the experiment's fraction of the path length).";
+           "frames, diverges (ATE beyond the experiment's fraction of the path length) or re-initializes more often "
+           "than the experiment's failure.max_resets_per_minute.";
   return t;
 }
 
