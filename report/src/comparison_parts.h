@@ -37,6 +37,9 @@ class Cells {
   std::vector<std::size_t> sweepPointsOf(std::size_t dataset, const std::string& sweep) const;
 
  private:
+  /// Conditions of `sweep` ("" = not a sweep point) run on `dataset`, by index.
+  std::vector<std::size_t> conditionsOfSweep(std::size_t dataset, const std::string& sweep) const;
+
   const ComparisonInput* input_;
   std::map<std::tuple<std::size_t, std::size_t, std::size_t>, CellRuns> cells_;
 };

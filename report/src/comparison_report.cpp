@@ -127,13 +127,8 @@ Section headline(const ComparisonInput& input, const Cells& cells) {
 
 /// The rows of a table as JSON objects keyed by column (CSV-like, numbers where they are numbers).
 nlohmann::json rowsOf(const Table& table) {
+  const std::vector<std::string> keys = flatColumnNames(table);
   nlohmann::json rows = nlohmann::json::array();
-  std::vector<std::string> keys;
-  std::size_t column = 0;
-  for (const ColumnGroup& g : table.column_groups) {
-    for (std::size_t k = 0; k < g.span; ++k, ++column) keys.push_back(g.label.empty() ? table.columns[column] : g.label + " " + table.columns[column]);
-  }
-  for (; column < table.columns.size(); ++column) keys.push_back(table.columns[column]);
   for (const auto& row : table.rows) {
     nlohmann::json r;
     for (std::size_t i = 0; i < row.size(); ++i) r[keys[i]] = row[i].number ? number(*row[i].number) : nlohmann::json(row[i].text);

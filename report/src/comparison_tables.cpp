@@ -77,22 +77,19 @@ const CellRuns* Cells::find(std::size_t dataset, std::size_t condition, std::siz
   return it == cells_.end() ? nullptr : &it->second;
 }
 
-std::vector<std::size_t> Cells::conditionsOf(std::size_t dataset) const {
-  std::set<std::size_t> found;
-  for (const auto& [key, cell] : cells_) {
-    const std::size_t c = std::get<1>(key);
-    if (std::get<0>(key) == dataset && input_->conditions[c].sweep.empty()) found.insert(c);
-  }
-  return {found.begin(), found.end()};
-}
-
-std::vector<std::size_t> Cells::sweepPointsOf(std::size_t dataset, const std::string& sweep) const {
+std::vector<std::size_t> Cells::conditionsOfSweep(std::size_t dataset, const std::string& sweep) const {
   std::set<std::size_t> found;
   for (const auto& [key, cell] : cells_) {
     const std::size_t c = std::get<1>(key);
     if (std::get<0>(key) == dataset && input_->conditions[c].sweep == sweep) found.insert(c);
   }
-  std::vector<std::size_t> points(found.begin(), found.end());
+  return {found.begin(), found.end()};
+}
+
+std::vector<std::size_t> Cells::conditionsOf(std::size_t dataset) const { return conditionsOfSweep(dataset, ""); }
+
+std::vector<std::size_t> Cells::sweepPointsOf(std::size_t dataset, const std::string& sweep) const {
+  std::vector<std::size_t> points = conditionsOfSweep(dataset, sweep);
   std::stable_sort(points.begin(), points.end(), [this](std::size_t a, std::size_t b) {
     return input_->conditions[a].intensity < input_->conditions[b].intensity;
   });

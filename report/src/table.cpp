@@ -28,19 +28,6 @@ void checkShape(const Table& table) {
   }
 }
 
-// Column names for formats with a single header row: "<group> <column>".
-std::vector<std::string> flatColumnNames(const Table& table) {
-  std::vector<std::string> names = table.columns;
-  std::size_t first = 0;
-  for (const auto& group : table.column_groups) {
-    if (!group.label.empty()) {
-      for (std::size_t i = first; i < first + group.span; ++i) names[i] = group.label + " " + names[i];
-    }
-    first += group.span;
-  }
-  return names;
-}
-
 // A rule before row 0 would double the header's rule and one past the last row has nothing to
 // separate: both draw nothing.
 bool ruleBefore(const Table& table, std::size_t row) {
@@ -147,6 +134,18 @@ std::string csvCell(const Cell& cell) {
 }
 
 }  // namespace
+
+std::vector<std::string> flatColumnNames(const Table& table) {
+  std::vector<std::string> names = table.columns;
+  std::size_t first = 0;
+  for (const auto& group : table.column_groups) {
+    if (!group.label.empty()) {
+      for (std::size_t i = first; i < first + group.span; ++i) names[i] = group.label + " " + names[i];
+    }
+    first += group.span;
+  }
+  return names;
+}
 
 Cell::Cell(double value, int precision) : text(formatNumber(value, precision)), number(value) {}
 

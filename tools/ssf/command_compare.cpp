@@ -23,7 +23,6 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -117,24 +116,6 @@ bool isSingleKind(const DegradationConfig& c) {
 std::string runLabel(const Experiment& x, const RunSpec& run) {
   return x.datasets[run.dataset].name + "/" + x.conditions[run.condition].name + "/" +
          x.estimators[run.estimator].label + (run.degradation ? " seed " + std::to_string(run.seed) : "");
-}
-
-/// Each run's wall time and stage times, for the report's machine-dependent speed table.
-std::vector<report::RunTiming> runTimings(const std::vector<RunSpec>& runs, const std::vector<RunRecord>& records) {
-  std::vector<report::RunTiming> timings;
-  std::set<std::string> keys;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (!keys.insert(runs[i].key).second) continue;  // a cell sharing an earlier run: timed once
-    report::RunTiming t{i, records[i].wall_time_s, runs[i].frames, {}, records[i].cached};
-    const nlohmann::json& d = records[i].diagnostics;
-    if (d.is_object() && d.contains("timings_ms") && d["timings_ms"].is_object()) {
-      for (const auto& [stage, ms] : d["timings_ms"].items()) {
-        if (ms.is_number()) t.stage_ms[stage] = ms.get<double>();
-      }
-    }
-    timings.push_back(std::move(t));
-  }
-  return timings;
 }
 
 Experiment loadFor(const CompareOptions& o) {
@@ -234,6 +215,27 @@ void executePending(Grid& grid, const Experiment& experiment, const std::vector<
     grid.records[grid.pending[k]] = std::move(record);
   });
   for (const auto& [run, original] : grid.shared) grid.records[run] = grid.records[original];
+}
+
+/// Each distinct run's wall time and stage times, for the report's machine-dependent speed
+/// table (a cell sharing an earlier run is timed once, as that run).
+std::vector<report::RunTiming> runTimings(const Grid& grid) {
+  std::vector<bool> repeats(grid.runs.size(), false);
+  for (const auto& [run, original] : grid.shared) repeats[run] = true;
+  std::vector<report::RunTiming> timings;
+  for (std::size_t i = 0; i < grid.runs.size(); ++i) {
+    if (repeats[i]) continue;
+    const RunRecord& record = grid.records[i];
+    report::RunTiming t{i, record.wall_time_s, grid.runs[i].frames, {}, record.cached};
+    const nlohmann::json& d = record.diagnostics;
+    if (d.is_object() && d.contains("timings_ms") && d["timings_ms"].is_object()) {
+      for (const auto& [stage, ms] : d["timings_ms"].items()) {
+        if (ms.is_number()) t.stage_ms[stage] = ms.get<double>();
+      }
+    }
+    timings.push_back(std::move(t));
+  }
+  return timings;
 }
 
 std::vector<std::string> reportNotes(const Experiment& experiment) {
@@ -384,7 +386,7 @@ int runCompare(const CompareOptions& o) {
   write_options.render_plots = !o.no_plots;
   write_options.self_contained = o.self_contained;
   report::Document document = report::buildComparisonReport(input);
-  document.machine_dependent.push_back(report::speedSection(input, runTimings(grid.runs, grid.records), jobs));
+  document.machine_dependent.push_back(report::speedSection(input, runTimings(grid), jobs));
   const report::WrittenReport written = report::writeReport(document, out, write_options);
   for (const std::string& problem : written.plot_problems) std::cerr << "ssf compare: warning: " << problem << "\n";
   const double report_s = secondsSince(report_start);

@@ -77,6 +77,29 @@ void renderRealMotion(const DatasetSpec& spec, const std::filesystem::path& out)
   }
 }
 
+/// Renders `folder` unless it exists: into a temporary folder of this host and process,
+/// then renamed into place, so an interrupted render is never taken for a cached dataset
+/// and shards of a job array rendering the same dataset at once do not collide (the
+/// first rename wins; the others drop their copy). True when this call rendered it.
+bool renderOnce(const std::filesystem::path& folder, const std::function<void(const std::filesystem::path&)>& render) {
+  if (std::filesystem::exists(folder)) return false;
+  char host[256] = "host";
+  ::gethostname(host, sizeof(host) - 1);
+  const std::filesystem::path partial = folder.string() + ".partial-" + host + "-" + std::to_string(::getpid());
+  std::filesystem::remove_all(partial);
+  std::filesystem::create_directories(folder.parent_path());
+  render(partial);
+  std::error_code error;
+  std::filesystem::rename(partial, folder, error);
+  if (error) {
+    std::filesystem::remove_all(partial);
+    if (!std::filesystem::is_directory(folder)) {
+      throw InputError(folder.string(), 0, "", "cannot move the rendered dataset into place: " + error.message());
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string datasetKey(const DatasetSpec& spec) {
@@ -104,33 +127,6 @@ std::string datasetKey(const DatasetSpec& spec) {
   }
   return hash.hex();
 }
-
-namespace {
-
-/// Renders `folder` unless it exists: into a temporary folder of this host and process,
-/// then renamed into place, so an interrupted render is never taken for a cached dataset
-/// and shards of a job array rendering the same dataset at once do not collide (the
-/// first rename wins; the others drop their copy). True when this call rendered it.
-bool renderOnce(const std::filesystem::path& folder, const std::function<void(const std::filesystem::path&)>& render) {
-  if (std::filesystem::exists(folder)) return false;
-  char host[256] = "host";
-  ::gethostname(host, sizeof(host) - 1);
-  const std::filesystem::path partial = folder.string() + ".partial-" + host + "-" + std::to_string(::getpid());
-  std::filesystem::remove_all(partial);
-  std::filesystem::create_directories(folder.parent_path());
-  render(partial);
-  std::error_code error;
-  std::filesystem::rename(partial, folder, error);
-  if (error) {
-    std::filesystem::remove_all(partial);
-    if (!std::filesystem::is_directory(folder)) {
-      throw InputError(folder.string(), 0, "", "cannot move the rendered dataset into place: " + error.message());
-    }
-  }
-  return true;
-}
-
-}  // namespace
 
 PreparedDataset prepareDataset(const DatasetSpec& spec, const std::filesystem::path& cache_dir,
                                const std::function<void(std::size_t, std::size_t)>& progress) {

@@ -43,6 +43,9 @@ struct Table {
 /// Fixed-point with `precision` decimals (scientific below 1e-3 or at/above 1e6); "n/a" for NaN.
 std::string formatNumber(double value, int precision = 4);
 
+/// Column names for a single header row: "<group> <column>" under a labelled group.
+std::vector<std::string> flatColumnNames(const Table& table);
+
 /// GitHub-flavoured Markdown; '|' in cells is escaped.
 std::string toMarkdown(const Table& table);
 /// An HTML <table id="table-<id>"> (cells escaped) with the title as <caption>, column
