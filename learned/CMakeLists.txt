@@ -8,6 +8,8 @@ if(SSF_WITH_TORCH)
       src/preprocessing.cpp
       src/training_data.cpp
       src/mirror_augmentation.cpp
+      src/network_frame.cpp
+      src/training_subset.cpp
       src/network.cpp
       src/archive_format.cpp
       src/checkpoint.cpp

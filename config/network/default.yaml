@@ -1,6 +1,9 @@
 # Selective-fusion network, small CPU model (trains in minutes on 2 cores).
 # Form: learned/include/ssf/learned/network_config.h. Paper size: paper.yaml.
 network:
+  # camera: IMU input and pose output in the camera frame, z forward on every rig
+  # (learned/src/network_frame.h); body: the body / IMU axes (models before 2026-12-19).
+  frame: camera
   visual:
     image_width: 128          # px, network input (multiple of 64)
     image_height: 64          # px
@@ -38,12 +41,18 @@ training:
   learning_rate_final: 0.00001
   weight_decay: 0.0
   grad_clip: 5.0
-  kappa: 1.0                  # MSE(t) + kappa MSE(r) on unit-variance targets
+  kappa: 1.0                  # MSE(t) + kappa MSE(r), each in units of loss_scale
+  # sequence: residuals over the RMS step of the pair's sequence (a MAV's centimetre steps
+  # weigh as much as a car's metre steps); global: over the training set's target std.
+  loss_scale: sequence
   loss: mse                   # mse (+ nll_weight x NLL for the variance head) | nll
   nll_weight: 0.1
   seed: 1
   augmentation: all           # degradation preset drawn on the fly: none | vision | all
   augment_probability: 0.5    # fraction of subsequences drawn degraded
-  mirror_probability: 0.0     # left-right mirrored subsequences (vo.yaml: 0.5)
+  # Left-right mirrored subsequences, for every variant; inference then averages each
+  # pair with its mirror (learned_frontend.h), which cancels a constant turn bias.
+  mirror_probability: 0.5
   threads: 2
   max_frames_per_sequence: 0  # 0 = all
+  max_train_pairs: 0          # 0 = all; N = a nested seeded subset (learning curves)

@@ -11,8 +11,8 @@
 #include <torch/torch.h>
 
 #include "checkpoint.h"
-#include "mirror_augmentation.h"
 #include "network.h"
+#include "network_frame.h"
 #include "preprocessing.h"
 #include "torch_device.h"
 #include "ssf/estimator/so3.h"
@@ -39,7 +39,7 @@ class LearnedFrontend final : public RelativePoseSource {
   LearnedFrontend(LoadedModel model, const LearnedFrontendOptions& options)
       : model_(std::move(model)),
         options_(options),
-        mirror_(options.T_B_C, options.T_B_I),
+        frame_(model_.config.network.frame, options.T_B_C, options.T_B_I),
         mirror_averaging_(options.mirror_averaging.value_or(model_.config.training.mirror_probability > 0.0)),
         device_(torchDevice(options.device)) {
     torch::set_num_threads(std::max(1, options.threads));
@@ -68,6 +68,7 @@ class LearnedFrontend final : public RelativePoseSource {
     }
     const bool imu_missing = window.empty();
     std::vector<float> imu = resampleImuWindow(window, previous_t_imu_, t_imu, network.inertial.window_samples);
+    frame_.imuWindowToNetwork(imu, kImuChannels);
 
     torch::NoGradGuard no_grad;
     torch::Tensor pair = torch::cat({planes(*previous_), planes(image)}, 1);
@@ -76,7 +77,7 @@ class LearnedFrontend final : public RelativePoseSource {
     std::vector<float> imu_mirrored;
     if (mirror_averaging_) {  // row 1 of the batch: the mirrored stream
       imu_mirrored = imu;
-      mirror_.mirrorImuWindow(imu_mirrored, kImuChannels);
+      frame_.mirror().mirrorImuWindow(imu_mirrored, kImuChannels);
       pair = torch::cat({pair, pair.flip({3})}, 0);
       imu_tensor = torch::cat(
           {imu_tensor, torch::from_blob(imu_mirrored.data(), {1, network.inertial.window_samples, kImuChannels},
@@ -119,8 +120,9 @@ class LearnedFrontend final : public RelativePoseSource {
     m.t_prev_ns = previous_t_cam_;
     m.t_curr_ns = frame.t_ns;
     m.index = frame.index;
-    m.T_prev_curr = SE3(so3::expQuat(Eigen::Vector3d(v[3], v[4], v[5])), Eigen::Vector3d(v[0], v[1], v[2]));
-    for (int i = 0; i < 6; ++i) m.variance[i] = var[i];
+    m.T_prev_curr = frame_.bodyMotionOf(v);
+    const std::array<double, 6> body_var = frame_.bodyVariancesOf(var);
+    for (int i = 0; i < 6; ++i) m.variance[i] = body_var[i];
     m.has_predicted_variance = true;
     const int visual = model_.net->visualSize();
     m.visual_selection = mask.narrow(1, 0, visual).mean().item<double>();
@@ -133,7 +135,7 @@ class LearnedFrontend final : public RelativePoseSource {
     return m;
   }
 
-  /// v, var := the mean of the stream's answer and the mirrored stream's answer mapped back
+  /// v, var (network frame) := the mean of the stream's answer and the mirrored stream's answer mapped back
   /// (MirrorAugmentation::meanWithMirrored). The variance is the mean of the two, each mapped
   /// per axis through the reflection's squared entries: the two answers are strongly
   /// correlated, so their mean is not taken as tighter than either.
@@ -144,13 +146,13 @@ class LearnedFrontend final : public RelativePoseSource {
     };
     std::array<double, 6> mirrored{};
     for (int i = 0; i < 6; ++i) mirrored[i] = pose[i].item<double>();
-    const SE3 mean = mirror_.meanWithMirrored(poseOf(v.data()), poseOf(mirrored.data()));
+    const SE3 mean = frame_.mirror().meanWithMirrored(poseOf(v.data()), poseOf(mirrored.data()));
     const Eigen::Vector3d r = so3::log(mean.rotation());
     for (int i = 0; i < 3; ++i) {
       v[i] = mean.translation()[i];
       v[3 + i] = r[i];
     }
-    const Eigen::Matrix3d squared = mirror_.bodyReflection().cwiseAbs2();
+    const Eigen::Matrix3d squared = frame_.mirror().bodyReflection().cwiseAbs2();
     for (int block = 0; block < 6; block += 3) {
       const Eigen::Vector3d mirrored_var(variance[block].item<double>(), variance[block + 1].item<double>(),
                                          variance[block + 2].item<double>());
@@ -178,7 +180,7 @@ class LearnedFrontend final : public RelativePoseSource {
 
   LoadedModel model_;
   LearnedFrontendOptions options_;
-  MirrorAugmentation mirror_;
+  NetworkFrame frame_;  ///< network frame <-> body, and the mirror in the network frame
   bool mirror_averaging_ = false;
   torch::Device device_;
   std::vector<ImuSample> imu_;

@@ -63,6 +63,7 @@ std::vector<Field> fieldsOf(LearnedConfig& c, std::string* variant_text) {
   auto text = [&](const char* s, const char* k, std::string* v, std::vector<std::string> choices) {
     Field x; x.section = s; x.key = k; x.text = v; x.choices = std::move(choices); f.push_back(x);
   };
+  text("network", "frame", &n.frame, {"body", "camera"});
   integer("network.visual", "image_width", &n.visual.image_width, 64, 4096);
   integer("network.visual", "image_height", &n.visual.image_height, 64, 4096);
   boolean("network.visual", "color", &n.visual.color);
@@ -94,6 +95,7 @@ std::vector<Field> fieldsOf(LearnedConfig& c, std::string* variant_text) {
   real("training", "weight_decay", &t.weight_decay, 0.0, 10.0);
   real("training", "grad_clip", &t.grad_clip, 0.0, 1e6);
   real("training", "kappa", &t.kappa, 0.0, 1e6);
+  text("training", "loss_scale", &t.loss_scale, {"global", "sequence"});
   text("training", "loss", &t.loss, {"mse", "nll"});
   real("training", "nll_weight", &t.nll_weight, 0.0, 1e6);
   { Field x; x.section = "training"; x.key = "seed"; x.u64 = &t.seed; f.push_back(x); }
@@ -102,6 +104,7 @@ std::vector<Field> fieldsOf(LearnedConfig& c, std::string* variant_text) {
   real("training", "mirror_probability", &t.mirror_probability, 0.0, 1.0);
   integer("training", "threads", &t.threads, 1, 1024);
   integer("training", "max_frames_per_sequence", &t.max_frames_per_sequence, 0, 1 << 30);
+  integer("training", "max_train_pairs", &t.max_train_pairs, 0, 1 << 30);
   return f;
 }
 

@@ -19,6 +19,7 @@
 #include "ssf/estimator/input_error.h"
 #include "ssf/learned/training.h"
 #include "training_data.h"
+#include "training_subset.h"
 #include "torch_device.h"
 
 namespace ssf::learned {
@@ -35,6 +36,7 @@ struct Draw {
 
 struct BatchTensors {
   torch::Tensor images, imu, targets;
+  torch::Tensor step_scale;  ///< [B, L, 2]: RMS translation and rotation step of each pair's sequence
 };
 
 BatchTensors toTensors(const Batch& batch, const NetworkConfig& network, const torch::Device& device) {
@@ -49,6 +51,8 @@ BatchTensors toTensors(const Batch& batch, const NetworkConfig& network, const t
               .clone()
               .to(device);
   t.targets = torch::from_blob(const_cast<float*>(batch.targets.data()), {b, l, 6}, torch::kFloat32).clone().to(device);
+  t.step_scale =
+      torch::from_blob(const_cast<float*>(batch.step_scale.data()), {b, l, 2}, torch::kFloat32).clone().to(device);
   return t;
 }
 
@@ -57,13 +61,25 @@ struct LossParts {
   torch::Tensor pose_error;  ///< [B, L, 6] physical prediction - target (detached)
 };
 
-LossParts computeLoss(SelectiveFusionNet& net, const Prediction& p, const torch::Tensor& targets,
+/// Squared residuals in the units of training.loss_scale: [B, L, 6].
+torch::Tensor scaledSquaredResidual(SelectiveFusionNet& net, const Prediction& p, const BatchTensors& batch,
+                                    const TrainingConfig& training) {
+  if (training.loss_scale == "global") return (p.pose - net->normalizeTargets(batch.targets)).pow(2);
+  const torch::Tensor residual = net->denormalizePose(p.pose) - batch.targets;
+  const torch::Tensor scale = torch::cat({batch.step_scale.narrow(-1, 0, 1).expand({-1, -1, 3}),
+                                          batch.step_scale.narrow(-1, 1, 1).expand({-1, -1, 3})},
+                                         -1);
+  return (residual / scale).pow(2);
+}
+
+LossParts computeLoss(SelectiveFusionNet& net, const Prediction& p, const BatchTensors& batch,
                       const TrainingConfig& training) {
-  const torch::Tensor y = net->normalizeTargets(targets);
-  const torch::Tensor residual = p.pose - y;
-  const torch::Tensor sq = residual.pow(2);
-  const torch::Tensor mse_t = sq.narrow(-1, 0, 3).mean();
-  const torch::Tensor mse_r = sq.narrow(-1, 3, 3).mean();
+  const torch::Tensor& targets = batch.targets;
+  const torch::Tensor scaled = scaledSquaredResidual(net, p, batch, training);
+  const torch::Tensor mse_t = scaled.narrow(-1, 0, 3).mean();
+  const torch::Tensor mse_r = scaled.narrow(-1, 3, 3).mean();
+  // The variance head lives in the network's normalized units whatever the loss scale.
+  const torch::Tensor sq = (p.pose - net->normalizeTargets(targets)).pow(2);
   // Clamped so an early, wild variance head cannot blow the loss up.
   const torch::Tensor logvar = p.logvar.clamp(-12.0, 12.0);
   torch::Tensor total;
@@ -173,7 +189,7 @@ Accumulator validate(SelectiveFusionNet& net, const std::vector<std::unique_ptr<
       }
       const BatchTensors t = toTensors(batch, config.network, device);
       const Prediction p = net->forward(t.images, t.imu, temperature, MaskMode::kDeterministic);
-      const LossParts loss = computeLoss(net, p, t.targets, training);
+      const LossParts loss = computeLoss(net, p, t, training);
       acc.add(loss.total.item<double>(), loss.pose_error);
     }
   }
@@ -261,11 +277,14 @@ TrainResult trainNetwork(const TrainRequest& request) {
   const std::filesystem::path checkpoint = request.output.string() + ".ckpt";
   const std::filesystem::path curve = request.output.string() + ".curve.csv";
   std::vector<std::vector<std::size_t>> starts;
-  std::size_t pairs_per_epoch = 0;
-  for (const auto& s : train_set) {
-    starts.push_back(s->subsequenceStarts(training.sequence_length, training.stride));
-    pairs_per_epoch += starts.back().size() * training.sequence_length;
+  for (const auto& s : train_set) starts.push_back(s->subsequenceStarts(training.sequence_length, training.stride));
+  if (training.max_train_pairs > 0) {
+    keepRandomSubset(starts, static_cast<std::size_t>(training.max_train_pairs), training.sequence_length,
+                     training.seed);
   }
+  std::size_t pairs_per_epoch = 0;
+  for (const auto& s : starts) pairs_per_epoch += s.size() * training.sequence_length;
+  log("training on " + std::to_string(pairs_per_epoch) + " frame pairs per epoch");
   if (pairs_per_epoch == 0) throw InputError("command line", 0, "--data", "no subsequence of the training data has ground truth");
   const std::size_t steps_per_epoch = (pairs_per_epoch / training.sequence_length + training.batch_size - 1) / training.batch_size;
   const std::size_t total_steps = steps_per_epoch * static_cast<std::size_t>(std::max(0, training.epochs - first_epoch));
@@ -319,7 +338,7 @@ TrainResult trainNetwork(const TrainRequest& request) {
       setLearningRate(learningRateAt(training, step, schedule_steps));
       optimizer.zero_grad();
       const Prediction p = net->forward(t.images, t.imu, temperature, MaskMode::kStochastic);
-      const LossParts loss = computeLoss(net, p, t.targets, training);
+      const LossParts loss = computeLoss(net, p, t, training);
       loss.total.backward();
       if (training.grad_clip > 0) torch::nn::utils::clip_grad_norm_(net->parameters(), training.grad_clip);
       optimizer.step();

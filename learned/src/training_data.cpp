@@ -26,6 +26,23 @@ std::optional<SE3> groundTruthAt(const std::vector<GroundTruthState>& gt, Timest
   return SE3::interpolateDecoupled(before->T_W_B, after->T_W_B, alpha);
 }
 
+std::array<float, 2> rmsStep(const std::vector<std::optional<std::array<float, 6>>>& targets) {
+  double sq_t = 0.0, sq_r = 0.0;
+  std::size_t n = 0;
+  for (const auto& target : targets) {
+    if (!target) continue;
+    for (int c = 0; c < 3; ++c) {
+      sq_t += static_cast<double>((*target)[c]) * (*target)[c];
+      sq_r += static_cast<double>((*target)[3 + c]) * (*target)[3 + c];
+    }
+    n += 3;
+  }
+  if (n == 0) return {1.0F, 1.0F};
+  constexpr double kMinT = 1e-3, kMinR = 0.01 * M_PI / 180.0;
+  return {static_cast<float>(std::max(kMinT, std::sqrt(sq_t / n))),
+          static_cast<float>(std::max(kMinR, std::sqrt(sq_r / n)))};
+}
+
 bool touchesImage(const FrameLabel& label) {
   return label.has(DegradationKind::kOcclusion) || label.has(DegradationKind::kBlurNoise) ||
          label.has(DegradationKind::kMissingImage);
@@ -34,7 +51,7 @@ bool touchesImage(const FrameLabel& label) {
 }  // namespace
 
 TrainingSequence::TrainingSequence(const std::filesystem::path& path, const NetworkConfig& network, int max_frames)
-    : network_(network) {
+    : network_(network), frame_(network.frame, SE3(), SE3()) {
   sequence_ = readDataset(path);
   name_ = sequence_.name.empty() ? path.filename().string() : sequence_.name;
   if (sequence_.cameras.empty()) throw InputError(path.string(), 0, "", "training data needs a camera");
@@ -43,7 +60,7 @@ TrainingSequence::TrainingSequence(const std::filesystem::path& path, const Netw
   CameraStream& camera = sequence_.cameras.front();
   if (max_frames > 0 && camera.frames.size() > static_cast<std::size_t>(max_frames)) camera.frames.resize(max_frames);
   const TimestampNs td = camera.calibration.time_offset_ns;
-  mirror_ = MirrorAugmentation(camera.calibration.T_B_C, sequence_.imu_calibration.T_B_I);
+  frame_ = NetworkFrame(network.frame, camera.calibration.T_B_C, sequence_.imu_calibration.T_B_I);
   images_.reserve(camera.frames.size());
   for (std::size_t k = 0; k < camera.frames.size(); ++k) {
     const cv::Mat raw = camera.loadImage(k, network.visual.color);
@@ -58,18 +75,10 @@ TrainingSequence::TrainingSequence(const std::filesystem::path& path, const Netw
   std::optional<SE3> previous = images_.empty() ? std::nullopt : groundTruthAt(sequence_.ground_truth, t_imu_ns_[0]);
   for (std::size_t k = 1; k < images_.size(); ++k) {
     const std::optional<SE3> current = groundTruthAt(sequence_.ground_truth, t_imu_ns_[k]);
-    if (previous && current) {
-      const SE3 T_prev_curr = previous->inverse() * *current;
-      const Eigen::Vector3d r = so3::log(T_prev_curr.rotation());
-      std::array<float, 6> target{};
-      for (int c = 0; c < 3; ++c) {
-        target[c] = static_cast<float>(T_prev_curr.translation()[c]);
-        target[3 + c] = static_cast<float>(r[c]);
-      }
-      targets_[k] = target;
-    }
+    if (previous && current) targets_[k] = frame_.targetOf(previous->inverse() * *current);
     previous = current;
   }
+  step_scale_ = rmsStep(targets_);
 }
 
 std::vector<std::size_t> TrainingSequence::subsequenceStarts(int length, int stride) const {
@@ -108,7 +117,10 @@ std::vector<float> TrainingSequence::imuWindow(std::size_t k, const DegradedSequ
     window.assign(imu.begin() + static_cast<std::ptrdiff_t>(range.begin),
                   imu.begin() + static_cast<std::ptrdiff_t>(range.end));
   }
-  return resampleImuWindow(window, t_imu_ns_[k - 1], t_imu_ns_[k], network_.inertial.window_samples);
+  std::vector<float> resampled =
+      resampleImuWindow(window, t_imu_ns_[k - 1], t_imu_ns_[k], network_.inertial.window_samples);
+  frame_.imuWindowToNetwork(resampled, kImuChannels);
+  return resampled;
 }
 
 void TrainingSequence::appendSubsequence(std::size_t k0, int length, const DegradedSequence* view, bool mirror,
@@ -138,10 +150,11 @@ void TrainingSequence::appendSubsequence(std::size_t k0, int length, const Degra
     }
     bool imu_missing = false;
     std::vector<float> imu = imuWindow(k, view, &imu_missing);
-    if (mirror) mirror_.mirrorImuWindow(imu, kImuChannels);
+    if (mirror) frame_.mirror().mirrorImuWindow(imu, kImuChannels);
     batch.imu.insert(batch.imu.end(), imu.begin(), imu.end());
-    const std::array<float, 6> target = mirror ? mirror_.mirrorTarget(*targets_[k]) : *targets_[k];
+    const std::array<float, 6> target = mirror ? frame_.mirror().mirrorTarget(*targets_[k]) : *targets_[k];
     batch.targets.insert(batch.targets.end(), target.begin(), target.end());
+    batch.step_scale.insert(batch.step_scale.end(), step_scale_.begin(), step_scale_.end());
     batch.image_missing.push_back(previous_missing || current_missing);
     batch.imu_missing.push_back(imu_missing);
     previous = current;

@@ -1,7 +1,8 @@
 #pragma once
 // Training samples from EuRoC ASL folders (torch-free): frame pairs (k-1, k) with the
-// resampled IMU window between them and the target T_{B(k-1) B(k)} from ground truth
-// (translation in the previous body frame, rotation vector; DESIGN §3). Clean images
+// resampled IMU window between them and the target from ground truth, the motion
+// between the two frames' rig poses in the network's frame (network_frame.h:
+// translation in the previous camera or body frame, rotation vector). Clean images
 // are decoded and resized to the network input once and kept in memory; degradations
 // (degraded_sequence.h) are applied on the fly to draw augmented subsequences.
 #include <array>
@@ -18,7 +19,7 @@
 #include "ssf/datasets/sequence.h"
 #include "ssf/degradations/degraded_sequence.h"
 #include "ssf/learned/network_config.h"
-#include "mirror_augmentation.h"
+#include "network_frame.h"
 
 namespace ssf::learned {
 
@@ -39,6 +40,7 @@ struct Batch {
   std::vector<std::uint8_t> images;
   std::vector<float> imu;
   std::vector<float> targets;
+  std::vector<float> step_scale;  ///< B*L*2: the RMS translation [m] and rotation [rad] step of each pair's sequence
   std::vector<std::uint8_t> image_missing;
   std::vector<std::uint8_t> imu_missing;
 };
@@ -53,6 +55,9 @@ class TrainingSequence {
 
   const std::string& name() const { return name_; }
   std::size_t frameCount() const { return images_.size(); }
+  /// RMS per component of the sequence's targets: translation [m] and rotation [rad]
+  /// (floored at 1 mm and 0.01 deg so a resting sequence cannot weigh without bound).
+  std::array<float, 2> stepScale() const { return step_scale_; }
   /// First frames k0 of subsequences (k0, .., k0 + length) that ground truth covers.
   std::vector<std::size_t> subsequenceStarts(int length, int stride) const;
 
@@ -80,7 +85,8 @@ class TrainingSequence {
   std::vector<std::optional<std::array<float, 6>>> targets_;  ///< pair k -> target (k = 0: none)
   int source_width_ = 0;
   int source_height_ = 0;
-  MirrorAugmentation mirror_;             ///< from cam0's extrinsic
+  NetworkFrame frame_;                    ///< from network.frame and cam0's extrinsic
+  std::array<float, 2> step_scale_{1.0F, 1.0F};
 };
 
 /// Statistics over every valid pair of `sequences` (clean); std floored so a constant

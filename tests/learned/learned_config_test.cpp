@@ -18,7 +18,7 @@ namespace {
 const std::filesystem::path kConfigDir = std::filesystem::path(SSF_SOURCE_DIR) / "config" / "network";
 
 TEST(LearnedConfig, ShippedConfigsParseAndRoundTrip) {
-  for (const char* name : {"default.yaml", "paper.yaml", "vo.yaml"}) {
+  for (const char* name : {"default.yaml", "paper.yaml"}) {
     const LearnedConfig config = loadLearnedConfig(kConfigDir / name);
     EXPECT_EQ(toYaml(parseLearnedConfig(toYaml(config), "round trip")), toYaml(config)) << name;
   }
@@ -26,23 +26,30 @@ TEST(LearnedConfig, ShippedConfigsParseAndRoundTrip) {
   EXPECT_EQ(paper.network.visual.image_width, 512);
   EXPECT_DOUBLE_EQ(paper.network.visual.channel_multiplier, 1.0);
   EXPECT_EQ(paper.network.regressor.hidden_size, 512);
-  EXPECT_EQ(loadLearnedConfig(kConfigDir / "default.yaml").network.regressor.bidirectional, false);
+  // One recipe for every variant: the camera frame, the per-sequence loss scale, mirroring.
+  const LearnedConfig shipped = loadLearnedConfig(kConfigDir / "default.yaml");
+  EXPECT_EQ(shipped.network.regressor.bidirectional, false);
+  EXPECT_EQ(shipped.network.frame, "camera");
+  EXPECT_EQ(shipped.training.loss_scale, "sequence");
+  EXPECT_EQ(shipped.training.mirror_probability, 0.5);
+  // A model file written before the key existed was trained in the body frame.
+  EXPECT_EQ(parseLearnedConfig("network:\n  visual:\n    color: false\n", "old model").network.frame, "body");
 }
 
 TEST(LearnedConfig, BaseFileSuppliesWhatAFileLeavesOut) {
   const LearnedConfig base = loadLearnedConfig(kConfigDir / "default.yaml");
-  const LearnedConfig vo = loadLearnedConfig(kConfigDir / "vo.yaml");
+  const std::filesystem::path dir = ssf::test::makeTempDir("learned_base");
+  std::ofstream(dir / "vo.yaml") << "base: " << (kConfigDir / "default.yaml").string()
+                                 << "\nnetwork:\n  fusion:\n    variant: vo\ntraining:\n  kappa: 4.0\n";
+  const LearnedConfig vo = loadLearnedConfig(dir / "vo.yaml");
   EXPECT_EQ(vo.network.fusion.variant, FusionVariant::kVisionOnly);
   EXPECT_EQ(vo.training.kappa, 4.0);
-  EXPECT_EQ(vo.training.mirror_probability, 0.5);
   // Everything else is default.yaml's: put the two differences back and the YAML matches.
   LearnedConfig restored = vo;
   restored.network.fusion.variant = base.network.fusion.variant;
   restored.training.kappa = base.training.kappa;
-  restored.training.mirror_probability = base.training.mirror_probability;
   EXPECT_EQ(toYaml(restored), toYaml(base));
 
-  const std::filesystem::path dir = ssf::test::makeTempDir("learned_base");
   std::ofstream(dir / "a.yaml") << "base: b.yaml\ntraining:\n  epochs: 3\n";
   std::ofstream(dir / "b.yaml") << "base: a.yaml\n";
   try {

@@ -10,6 +10,7 @@
 #include "learned_test_support.h"
 #include "mirror_augmentation.h"
 #include "network.h"
+#include "network_frame.h"
 #include "ssf/datasets/dataset.h"
 #include "ssf/estimator/input_error.h"
 #include "ssf/estimator/so3.h"
@@ -242,9 +243,14 @@ TEST_F(LearnedNetwork, CorruptedTruncatedOrMismatchedFilesAreInputErrors) {
   }
 }
 
+// In both network frames: a camera-frame model's streamed body motions, taken back to the
+// camera frame, are the batch path's outputs (the training data's frame).
 TEST_F(LearnedNetwork, StreamingFrontendMatchesTheBatchForwardAndFlagsMissingInputs) {
-  const auto dir = ssf::test::makeTempDir("learned_stream");
+  for (const char* network_frame : {"body", "camera"}) {
+  SCOPED_TRACE(network_frame);
+  const auto dir = ssf::test::makeTempDir(std::string("learned_stream_") + network_frame);
   LearnedConfig config = configFor(FusionVariant::kHard);
+  config.network.frame = network_frame;
   std::vector<std::unique_ptr<TrainingSequence>> sequences;
   sequences.push_back(std::make_unique<TrainingSequence>(test::tinySequence(), config.network));
   SelectiveFusionNet net = randomNet(config);
@@ -254,6 +260,9 @@ TEST_F(LearnedNetwork, StreamingFrontendMatchesTheBatchForwardAndFlagsMissingInp
   const CameraStream& cam = raw.cameras[0];
   LearnedFrontendOptions options;
   options.time_offset_ns = cam.calibration.time_offset_ns;
+  options.T_B_C = cam.calibration.T_B_C;
+  options.T_B_I = raw.imu_calibration.T_B_I;
+  const NetworkFrame frame_of_network(network_frame, options.T_B_C, options.T_B_I);
   auto frontend = loadLearnedFrontend(dir / "m.pt", options);
   EXPECT_EQ(frontend->name(), "learned-hard");
 
@@ -287,12 +296,7 @@ TEST_F(LearnedNetwork, StreamingFrontendMatchesTheBatchForwardAndFlagsMissingInp
   const torch::Tensor pose =
       net->denormalizePose(net->forward(images, imu, 0.5, MaskMode::kDeterministic).pose).to(torch::kFloat64);
   for (int i = 0; i < pairs; ++i) {
-    const Vector6d xi = [&] {
-      Vector6d v;
-      v.head<3>() = streamed[i].T_prev_curr.translation();
-      v.tail<3>() = so3::log(streamed[i].T_prev_curr.rotation());
-      return v;
-    }();
+    const std::array<float, 6> xi = frame_of_network.targetOf(streamed[i].T_prev_curr);
     for (int c = 0; c < 6; ++c) EXPECT_NEAR(xi[c], pose[0][i][c].item<double>(), 1e-5) << i << " " << c;
     EXPECT_TRUE(streamed[i].has_predicted_variance);
     EXPECT_GT(streamed[i].variance.minCoeff(), 0.0);
@@ -315,14 +319,18 @@ TEST_F(LearnedNetwork, StreamingFrontendMatchesTheBatchForwardAndFlagsMissingInp
   EXPECT_TRUE(m2->image_missing);  // the previous frame of the pair was missing
   EXPECT_TRUE(m2->imu_missing);    // no samples were fed for either window
   EXPECT_TRUE(m2->T_prev_curr.translation().allFinite());
+  }
 }
 
 // A model trained with mirrored samples streams each pair beside its mirror and averages
 // them, so the stream of the mirrored world gives exactly the mirrored answers. A random
 // network is not equivariant by itself, which the run without averaging shows.
 TEST_F(LearnedNetwork, MirrorAveragingIsExactlyMirrorEquivariant) {
-  const auto dir = ssf::test::makeTempDir("learned_mirror");
+  for (const char* network_frame : {"body", "camera"}) {
+  SCOPED_TRACE(network_frame);
+  const auto dir = ssf::test::makeTempDir(std::string("learned_mirror_") + network_frame);
   LearnedConfig config = configFor(FusionVariant::kSoft);
+  config.network.frame = network_frame;
   config.training.mirror_probability = 0.5;
   SelectiveFusionNet net = randomNet(config);
   saveModel(dir / "m.pt", config, net);
@@ -378,6 +386,7 @@ TEST_F(LearnedNetwork, MirrorAveragingIsExactlyMirrorEquivariant) {
     }
   }
   EXPECT_GT(plain_asymmetry, 1e-3);
+  }
 }
 
 }  // namespace

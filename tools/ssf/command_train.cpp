@@ -1,12 +1,13 @@
 // `ssf train --config FILE --data DIR... --val DIR... --out MODEL [--variant vo|direct|soft|hard]
 //   [--epochs N] [--seed N] [--resume CKPT] [--device cpu|cuda] [--threads N] [--max-frames N]
-//   [--encoder ENCODER.pt]`:
+//   [--max-pairs N] [--encoder ENCODER.pt] [--data-list FILE] [--val-list FILE]`:
 // trains the selective-fusion network (learned/) on EuRoC ASL folders with ground
 // truth, validating on held-out folders each epoch. Writes MODEL (best on validation),
 // MODEL.ckpt (resume), MODEL.curve.csv and MODEL.curve.png (loss curves, when gnuplot
 // is available). Built only with SSF_WITH_TORCH.
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -37,6 +38,9 @@ struct TrainOptions {
   std::optional<std::uint64_t> seed;      ///< overrides training.seed
   std::optional<int> threads;             ///< overrides training.threads
   std::optional<int> max_frames;          ///< overrides training.max_frames_per_sequence
+  std::optional<int> max_pairs;           ///< overrides training.max_train_pairs
+  std::string data_list;                  ///< file of training folders, one per line (added to --data)
+  std::string val_list;                   ///< file of validation folders (added to --val)
   std::string resume;                     ///< MODEL.ckpt of an earlier run
   std::string encoder;                    ///< pretrained visual encoder (ssf pretrain-flow)
   std::string device = "cpu";
@@ -82,6 +86,21 @@ void plotCurves(const learned::TrainResult& result, const std::filesystem::path&
   }
 }
 
+/// One folder per line (blank lines and # comments skipped); each must exist.
+void appendFolderList(const std::filesystem::path& list, const std::string& option,
+                      std::vector<std::filesystem::path>& folders) {
+  std::ifstream in(list);
+  if (!in) throw InputError(list.string(), 0, option, "cannot open the folder list");
+  std::string line;
+  for (std::int64_t number = 1; std::getline(in, line); ++number) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string folder = line.substr(first, line.find_last_not_of(" \t\r") + 1 - first);
+    if (!std::filesystem::is_directory(folder)) throw InputError(list.string(), number, option, "'" + folder + "' is not a folder");
+    folders.emplace_back(folder);
+  }
+}
+
 int runTrain(const TrainOptions& o) {
   const std::filesystem::path config_path = o.config.empty() ? defaultNetworkConfig() : std::filesystem::path(o.config);
   learned::TrainRequest request;
@@ -91,9 +110,12 @@ int runTrain(const TrainOptions& o) {
   if (o.seed) request.config.training.seed = *o.seed;
   if (o.threads) request.config.training.threads = *o.threads;
   if (o.max_frames) request.config.training.max_frames_per_sequence = *o.max_frames;
+  if (o.max_pairs) request.config.training.max_train_pairs = *o.max_pairs;
   learned::validateLearnedConfig(request.config, "command line");
   for (const auto& d : o.data) request.train_data.emplace_back(d);
   for (const auto& v : o.val) request.val_data.emplace_back(v);
+  if (!o.data_list.empty()) appendFolderList(o.data_list, "--data-list", request.train_data);
+  if (!o.val_list.empty()) appendFolderList(o.val_list, "--val-list", request.val_data);
   request.output = o.out;
   if (!o.resume.empty()) request.resume = std::filesystem::path(o.resume);
   if (!o.encoder.empty()) request.encoder = std::filesystem::path(o.encoder);
@@ -125,8 +147,10 @@ Command registerTrain(CLI::App& app) {
   auto options = std::make_shared<TrainOptions>();
   CLI::App* sub = app.add_subcommand("train", "Train the selective-fusion network on ASL folders");
   sub->add_option("--config", options->config, "Network + training YAML (default: config/network/default.yaml)");
-  sub->add_option("--data", options->data, "Training EuRoC ASL folders (with ground truth)")->required();
-  sub->add_option("--val", options->val, "Held-out validation ASL folders")->required();
+  sub->add_option("--data", options->data, "Training EuRoC ASL folders (with ground truth)");
+  sub->add_option("--val", options->val, "Held-out validation ASL folders");
+  sub->add_option("--data-list", options->data_list, "File listing training folders, one per line");
+  sub->add_option("--val-list", options->val_list, "File listing validation folders, one per line");
   sub->add_option("--out", options->out, "Model file to write (best on validation)")->required();
   sub->add_option("--variant", options->variant, "Fusion: vo | direct | soft | hard (overrides the config)")
       ->check(CLI::IsMember({"vo", "direct", "soft", "hard"}));
@@ -134,6 +158,8 @@ Command registerTrain(CLI::App& app) {
   sub->add_option("--seed", options->seed, "Seed (overrides the config)");
   sub->add_option("--threads", options->threads, "Torch threads (overrides the config)");
   sub->add_option("--max-frames", options->max_frames, "Use only the first N frames of each sequence");
+  sub->add_option("--max-pairs", options->max_pairs,
+                  "Train on a seeded random subset of about N frame pairs (nested across N)");
   sub->add_option("--resume", options->resume, "Continue from MODEL.ckpt of an earlier run");
   sub->add_option("--encoder", options->encoder,
                   "Start the visual encoder from a pretrained encoder file (ssf pretrain-flow)");

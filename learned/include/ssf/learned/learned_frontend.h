@@ -37,8 +37,9 @@ struct LearnedFrontendOptions {
   std::uint64_t seed = 0;             ///< Gumbel noise seed when deterministic_masks is false
   /// Mirror averaging (above): unset = when the model was trained with mirrored samples.
   std::optional<bool> mirror_averaging;
-  /// The rig's extrinsics, which mirror averaging needs: set them from the dataset's
-  /// calibration (identity is right only for a rig whose camera is its body frame).
+  /// The rig's extrinsics, which a camera-frame model (network.frame) and mirror averaging
+  /// need: set them from the dataset's calibration (identity is right only for a rig
+  /// whose camera is its body and IMU frame).
   SE3 T_B_C;                          ///< camera -> body (cam0)
   SE3 T_B_I;                          ///< IMU sensor -> body
 };

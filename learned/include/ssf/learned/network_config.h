@@ -63,6 +63,10 @@ struct RegressorConfig {
 };
 
 struct NetworkConfig {
+  /// The frame of the IMU input and pose output (learned/src/network_frame.h): "camera"
+  /// (z forward on every rig) or "body" (the body / IMU axes; what a model file without
+  /// the key was trained in).
+  std::string frame = "body";
   VisualEncoderConfig visual;
   InertialEncoderConfig inertial;
   FusionConfig fusion;
@@ -87,6 +91,12 @@ struct TrainingConfig {
   /// variance per component, kappa = 1 weighs them equally (the paper's kappa = 100 is
   /// for raw metres vs radians).
   double kappa = 1.0;
+  /// What a unit of residual is: "global" divides by the training set's target std per
+  /// component (the car's forward speed then sets the scale of every rig's forward axis);
+  /// "sequence" divides translation and rotation residuals by the RMS step of the
+  /// sequence the pair comes from, so a MAV's centimetre steps weigh as much as a car's
+  /// metre steps (learned/models/README.md).
+  std::string loss_scale = "global";
   /// "mse": MSE as above, plus nll_weight * Gaussian NLL of the log-variance head on
   /// the detached residuals (the head learns the variance without pulling the mean);
   /// "nll": the full Gaussian NLL trains mean and variance together.
@@ -100,6 +110,10 @@ struct TrainingConfig {
   double mirror_probability = 0.0;
   int threads = 2;                     ///< torch intra-op threads
   int max_frames_per_sequence = 0;     ///< 0 = all frames; else the first N frames of each sequence
+  /// 0 = every training subsequence; else a seeded random subset of about N distinct
+  /// frame pairs, drawn evenly over all sequences. Subsets are nested: a smaller N keeps
+  /// a prefix of the same draw (learning curves, learned/README.md).
+  int max_train_pairs = 0;
 };
 
 struct LearnedConfig {
