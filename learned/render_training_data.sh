@@ -9,8 +9,9 @@
 #   100 Hz IMU, street world, seed 500 + drive)                          -> about 17,000 pairs
 #   EuRoC train flights V1_01 (excerpt) V1_02 V2_01 V2_03 MH_05, WHOLE (real 200 Hz IMU and
 #   ground truth, room world, seeds 601-605)                            -> about 10,000 pairs
-# Validation: simulated car 111 / handheld 211 (20 s), mav 311 (10 s); KITTI 04 (whole,
-# seed 504); EuRoC V1_03 (whole, seed 611): train-split motions kept out of training.
+# Validation: simulated car 111-112 / handheld 211-212 (20 s), mav 311-312 (10 s); KITTI 04
+# (whole, seed 504); EuRoC V1_03 (first 500 frames, seed 611): train-split motions kept
+# out of training.
 # Never rendered here: the test drives / flights (KITTI 05 07 10, EuRoC V2_02) and the
 # experiments' worlds (simulator seeds 1-99 and 9001-9003; learned_test.yaml has the map).
 #
@@ -23,7 +24,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
-data="${2:-$here/out/learned/data}"
+data="$(realpath -m "${2:-$here/out/learned/data}")"  # the lists name absolute folders
 ssf="${SSF:-$build/tools/ssf}"
 shared="${SHARED_DATA:-${SSF_SHARED_DATA:-$here/../shared/data}}"
 jobs="${JOBS:-2}"
@@ -31,13 +32,13 @@ worlds="${SIM_WORLDS:-60}"
 logs="$data/logs"
 mkdir -p "$data" "$logs"
 
-# One job per line: "sim PROFILE SEED SECONDS" | "kitti DRIVE SEED" | "euroc FLIGHT SEED".
+# One job per line: "sim PROFILE SEED SECONDS" | "kitti DRIVE SEED" | "euroc FLIGHT SEED [FRAMES]".
 folder_of() {
   set -- $1
   case "$1" in
     sim) echo "$data/$2_$3_$4s" ;;
     kitti) echo "$data/kitti_$2" ;;
-    euroc) echo "$data/euroc_$2" ;;
+    euroc) echo "$data/euroc_$2${4:+_f$4}" ;;
   esac
 }
 render() {
@@ -50,11 +51,13 @@ render() {
     sim) "$ssf" simulate --profile "$2" --duration "$4" "${args[@]}" ;;
     kitti) "$ssf" simulate --trajectory "$shared/kitti_odometry_poses/$2.txt" \
              --times "$shared/kitti_odometry_poses/times_$2.txt" "${args[@]}" ;;
-    euroc) "$ssf" simulate --trajectory "$shared/euroc/$2" "${args[@]}" ;;
+    euroc) "$ssf" simulate --trajectory "$shared/euroc/$2" ${4:+--max-frames "$4"} "${args[@]}" ;;
   esac > "$logs/$(basename "$out").log" 2>&1
 }
 
-val_jobs=("sim car 111 20" "sim handheld 211 20" "sim mav 311 10" "kitti 04 504" "euroc V1_03_difficult_imu_gt 611")
+# Balanced so no rig dominates early stopping: about 1,200 simulated pairs, 270 KITTI, 500 EuRoC.
+val_jobs=("sim car 111 20" "sim car 112 20" "sim handheld 211 20" "sim handheld 212 20" "sim mav 311 10"
+          "sim mav 312 10" "kitti 04 504" "euroc V1_03_difficult_imu_gt 611 500")
 train_jobs=()
 for drive in 00 01 02 06 08 09; do train_jobs+=("kitti $drive $((500 + 10#$drive))"); done
 seed=601

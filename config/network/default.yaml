@@ -45,6 +45,7 @@ training:
   # sequence: residuals over the RMS step of the pair's sequence (a MAV's centimetre steps
   # weigh as much as a car's metre steps); global: over the training set's target std.
   loss_scale: sequence
+  step_scale_floor: 0.0       # no floor: every sequence at its own RMS step
   loss: mse                   # mse (+ nll_weight x NLL for the variance head) | nll
   nll_weight: 0.1
   seed: 1

@@ -95,7 +95,8 @@ std::vector<Field> fieldsOf(LearnedConfig& c, std::string* variant_text) {
   real("training", "weight_decay", &t.weight_decay, 0.0, 10.0);
   real("training", "grad_clip", &t.grad_clip, 0.0, 1e6);
   real("training", "kappa", &t.kappa, 0.0, 1e6);
-  text("training", "loss_scale", &t.loss_scale, {"global", "sequence"});
+  text("training", "loss_scale", &t.loss_scale, {"global", "sequence", "raw"});
+  real("training", "step_scale_floor", &t.step_scale_floor, 0.0, 1.0);
   text("training", "loss", &t.loss, {"mse", "nll"});
   real("training", "nll_weight", &t.nll_weight, 0.0, 1e6);
   { Field x; x.section = "training"; x.key = "seed"; x.u64 = &t.seed; f.push_back(x); }

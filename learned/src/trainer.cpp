@@ -66,6 +66,7 @@ torch::Tensor scaledSquaredResidual(SelectiveFusionNet& net, const Prediction& p
                                     const TrainingConfig& training) {
   if (training.loss_scale == "global") return (p.pose - net->normalizeTargets(batch.targets)).pow(2);
   const torch::Tensor residual = net->denormalizePose(p.pose) - batch.targets;
+  if (training.loss_scale == "raw") return residual.pow(2);  // metres and radians (the authors' loss)
   const torch::Tensor scale = torch::cat({batch.step_scale.narrow(-1, 0, 1).expand({-1, -1, 3}),
                                           batch.step_scale.narrow(-1, 1, 1).expand({-1, -1, 3})},
                                          -1);
@@ -168,6 +169,43 @@ std::vector<std::unique_ptr<TrainingSequence>> loadSequences(const std::vector<s
   return sequences;
 }
 
+/// Output scale = RMS, mean 0: an untrained network then predicts "no motion" for every
+/// rig. With the training set's mean (a car's forward step) as the starting answer, a MAV
+/// pair's first residuals are 10-30 of its own steps, and under the per-sequence scale
+/// those first gradients fill Adam's second moment for thousands of steps: training
+/// stalled at "no motion" (learned/models/README.md).
+void centreTargetsAtZero(Normalization& n) {
+  for (std::size_t c = 0; c < n.target_mean.size(); ++c) {
+    n.target_std[c] = std::sqrt(n.target_std[c] * n.target_std[c] + n.target_mean[c] * n.target_mean[c]);
+    n.target_mean[c] = 0.0F;
+  }
+}
+
+/// training.loss_scale "sequence": each sequence's RMS step, floored at step_scale_floor
+/// times the training set's RMS step (validation uses the training set's floor).
+void floorLossScales(const std::vector<std::unique_ptr<TrainingSequence>>& train_set,
+                     const std::vector<std::unique_ptr<TrainingSequence>>& val_set, const TrainingConfig& training,
+                     const std::function<void(const std::string&)>& log) {
+  double sq_t = 0.0, sq_r = 0.0, pairs = 0.0;
+  for (const auto& s : train_set) {
+    const double n = static_cast<double>(s->validPairCount());
+    sq_t += n * s->stepScale()[0] * s->stepScale()[0];
+    sq_r += n * s->stepScale()[1] * s->stepScale()[1];
+    pairs += n;
+  }
+  if (pairs == 0.0) return;
+  const std::array<float, 2> floor = {static_cast<float>(training.step_scale_floor * std::sqrt(sq_t / pairs)),
+                                      static_cast<float>(training.step_scale_floor * std::sqrt(sq_r / pairs))};
+  for (const auto* set : {&train_set, &val_set}) {
+    for (const auto& s : *set) {
+      s->setLossScale({std::max(floor[0], s->stepScale()[0]), std::max(floor[1], s->stepScale()[1])});
+    }
+  }
+  std::ostringstream line;
+  line << "loss scale floor: " << floor[0] << " m, " << floor[1] * 180.0 / M_PI << " deg";
+  if (log) log(line.str());
+}
+
 /// Validation loss and errors over non-overlapping subsequences, clean or degraded (fixed seed).
 Accumulator validate(SelectiveFusionNet& net, const std::vector<std::unique_ptr<TrainingSequence>>& sequences,
                      const LearnedConfig& config, double temperature, bool degraded, const torch::Device& device) {
@@ -224,6 +262,7 @@ TrainResult trainNetwork(const TrainRequest& request) {
 
   auto train_set = loadSequences(request.train_data, config, log);
   auto val_set = loadSequences(request.val_data, config, log);
+  if (training.loss_scale == "sequence") floorLossScales(train_set, val_set, training, log);
 
   SelectiveFusionNet net(config.network);
   std::vector<EpochRecord> history;
@@ -260,7 +299,8 @@ TrainResult trainNetwork(const TrainRequest& request) {
     for (const auto& b : loaded.net->named_buffers()) dst_buffers[b.key()].copy_(b.value());
     log("resumed from " + request.resume->string() + " at epoch " + std::to_string(first_epoch));
   } else {
-    const Normalization n = computeNormalization(train_set);
+    Normalization n = computeNormalization(train_set);
+    if (training.loss_scale != "global") centreTargetsAtZero(n);
     auto vec = [](const auto& a) { return torch::tensor(std::vector<float>(a.begin(), a.end())); };
     net->setNormalization(vec(n.imu_mean), vec(n.imu_std), vec(n.target_mean), vec(n.target_std));
     std::ostringstream line;

@@ -79,6 +79,11 @@ TrainingSequence::TrainingSequence(const std::filesystem::path& path, const Netw
     previous = current;
   }
   step_scale_ = rmsStep(targets_);
+  loss_scale_ = step_scale_;
+}
+
+std::size_t TrainingSequence::validPairCount() const {
+  return static_cast<std::size_t>(std::count_if(targets_.begin(), targets_.end(), [](const auto& t) { return t.has_value(); }));
 }
 
 std::vector<std::size_t> TrainingSequence::subsequenceStarts(int length, int stride) const {
@@ -154,7 +159,7 @@ void TrainingSequence::appendSubsequence(std::size_t k0, int length, const Degra
     batch.imu.insert(batch.imu.end(), imu.begin(), imu.end());
     const std::array<float, 6> target = mirror ? frame_.mirror().mirrorTarget(*targets_[k]) : *targets_[k];
     batch.targets.insert(batch.targets.end(), target.begin(), target.end());
-    batch.step_scale.insert(batch.step_scale.end(), step_scale_.begin(), step_scale_.end());
+    batch.step_scale.insert(batch.step_scale.end(), loss_scale_.begin(), loss_scale_.end());
     batch.image_missing.push_back(previous_missing || current_missing);
     batch.imu_missing.push_back(imu_missing);
     previous = current;

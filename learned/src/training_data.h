@@ -40,7 +40,7 @@ struct Batch {
   std::vector<std::uint8_t> images;
   std::vector<float> imu;
   std::vector<float> targets;
-  std::vector<float> step_scale;  ///< B*L*2: the RMS translation [m] and rotation [rad] step of each pair's sequence
+  std::vector<float> step_scale;  ///< B*L*2: each pair's loss scale, translation [m] and rotation [rad] (lossScale())
   std::vector<std::uint8_t> image_missing;
   std::vector<std::uint8_t> imu_missing;
 };
@@ -58,6 +58,11 @@ class TrainingSequence {
   /// RMS per component of the sequence's targets: translation [m] and rotation [rad]
   /// (floored at 1 mm and 0.01 deg so a resting sequence cannot weigh without bound).
   std::array<float, 2> stepScale() const { return step_scale_; }
+  /// Pairs with a target (what the statistics and stepScale() average over).
+  std::size_t validPairCount() const;
+  /// What the batches carry as the loss scale: stepScale() unless set (the trainer floors it).
+  std::array<float, 2> lossScale() const { return loss_scale_; }
+  void setLossScale(const std::array<float, 2>& scale) { loss_scale_ = scale; }
   /// First frames k0 of subsequences (k0, .., k0 + length) that ground truth covers.
   std::vector<std::size_t> subsequenceStarts(int length, int stride) const;
 
@@ -87,6 +92,7 @@ class TrainingSequence {
   int source_height_ = 0;
   NetworkFrame frame_;                    ///< from network.frame and cam0's extrinsic
   std::array<float, 2> step_scale_{1.0F, 1.0F};
+  std::array<float, 2> loss_scale_{1.0F, 1.0F};
 };
 
 /// Statistics over every valid pair of `sequences` (clean); std floored so a constant

@@ -1,5 +1,5 @@
 #pragma once
-// The learned front end's output, as every estimator sees it (DESIGN §1, §3, §4).
+// The learned front end's output, as every estimator sees it (DESIGN §1, §3, §4, §9).
 //
 // A RelativePoseSource turns the stream (previous frame, frame, IMU window between
 // them) into the body motion T_{B(k-1) B(k)} with a variance and the fusion masks'

@@ -95,8 +95,13 @@ struct TrainingConfig {
   /// component (the car's forward speed then sets the scale of every rig's forward axis);
   /// "sequence" divides translation and rotation residuals by the RMS step of the
   /// sequence the pair comes from, so a MAV's centimetre steps weigh as much as a car's
-  /// metre steps (learned/models/README.md).
+  /// metre steps (learned/models/README.md); "raw": metres and radians as they are, the
+  /// loss of Chen et al. (with their kappa = 100; config/network/paper.yaml).
   std::string loss_scale = "global";
+  /// "sequence": no sequence's scale goes below this fraction of the training set's RMS
+  /// step, so the small-step rigs weigh at most 1 / floor^2 times more per metre; 0 = every
+  /// sequence at its own scale (the shipped recipe).
+  double step_scale_floor = 0.0;
   /// "mse": MSE as above, plus nll_weight * Gaussian NLL of the log-variance head on
   /// the detached residuals (the head learns the variance without pulling the mean);
   /// "nll": the full Gaussian NLL trains mean and variance together.
