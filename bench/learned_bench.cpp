@@ -2,11 +2,12 @@
 // API (loadLearnedFrontend -> feedFrame) at 1 and 2 torch threads, for the default and
 // the paper-size config, and training throughput (frame pairs per minute) of the
 // default config (forward + backward + Adam on batches of 8 subsequences x 8 pairs).
-// The vo rows time the shipped vision-only config (vo.yaml) with its mirror averaging
-// (each pair and its mirror, learned_frontend.h) and without it.
+// The vo rows time the shipped recipe (default.yaml) as the vision-only variant, with its
+// mirror averaging (each pair and its mirror, learned_frontend.h) and without it.
 // Random weights: speed does not depend on them. Run with --benchmark_repetitions=5
 // and read the medians; preload libtcmalloc_minimal.so.4 as training does.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,14 +25,22 @@ namespace {
 using namespace ssf;
 using namespace ssf::learned;
 
+/// config/network/<name>.yaml; "vo" is default.yaml's recipe as the vision-only variant.
 LearnedConfig configNamed(const std::string& name) {
-  return loadLearnedConfig(std::filesystem::path(SSF_SOURCE_DIR) / "config" / "network" / (name + ".yaml"));
+  const std::filesystem::path dir = std::filesystem::path(SSF_SOURCE_DIR) / "config" / "network";
+  if (name != "vo") return loadLearnedConfig(dir / (name + ".yaml"));
+  LearnedConfig config = loadLearnedConfig(dir / "default.yaml");
+  config.network.fusion.variant = FusionVariant::kVisionOnly;
+  return config;
 }
 
 std::filesystem::path modelFile(const std::string& name) {
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / ("ssf_learned_bench_" + name + ".pt");
+  const LearnedConfig config = configNamed(name);
+  // Named by the config's hash, so an edited config never reuses a stale file.
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("ssf_learned_bench_" + name + "_" + std::to_string(std::hash<std::string>{}(toYaml(config))) + ".pt");
   if (!std::filesystem::exists(path)) {
-    const LearnedConfig config = configNamed(name);
     SelectiveFusionNet net(config.network);
     saveModel(path, config, net);
   }

@@ -14,5 +14,6 @@ ssf_add_library(NAME datasets
     src/sequence_stats.cpp
     src/dataset.cpp
     src/image_view.cpp
+    src/imu_limits.cpp
   LINK_PUBLIC ssf::estimator opencv_core
   LINK_PRIVATE opencv_imgcodecs yaml-cpp)

@@ -2,7 +2,9 @@
 add_executable(ssf
   ssf/main.cpp
   ssf/progress.cpp
+  ssf/cli_values.cpp
   ssf/command_inspect.cpp
+  ssf/inspect_decode.cpp
   ssf/command_simulate.cpp
   ssf/command_degrade.cpp
   ssf/command_evaluate.cpp
@@ -15,6 +17,7 @@ add_executable(ssf
 # ssf run / ssf compare: the shared run pipeline and the comparison (one concern per file).
 target_sources(ssf PRIVATE
   ssf/run_pipeline.cpp
+  ssf/texture_check.cpp
   ssf/command_compare.cpp
   ssf/compare_experiment.cpp
   ssf/compare_hash.cpp

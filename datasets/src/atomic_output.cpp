@@ -22,6 +22,28 @@ void ensureParentExists(const std::filesystem::path& path) {
 }
 }  // namespace
 
+void requireCreatable(const std::filesystem::path& path, const std::string& option) {
+  std::error_code ec;
+  std::filesystem::path ancestor = std::filesystem::absolute(path, ec).parent_path();
+  while (!ancestor.empty() && !std::filesystem::exists(ancestor, ec) && ancestor != ancestor.parent_path()) {
+    ancestor = ancestor.parent_path();
+  }
+  if (!std::filesystem::is_directory(ancestor, ec)) {
+    throw InputError(path.string(), 0, option, "cannot be created: " + ancestor.string() + " is not a folder");
+  }
+  if (::access(ancestor.c_str(), W_OK | X_OK) != 0) {
+    throw InputError(path.string(), 0, option, "cannot be created: folder " + ancestor.string() + " is not writable");
+  }
+}
+
+void requireWritableFile(const std::filesystem::path& path, const std::string& option) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path.string(), 0, option, "is a folder; give the name of the file to write");
+  }
+  requireCreatable(path, option);
+}
+
 void writeFileAtomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
   ensureParentExists(path);
   const auto temp = temporarySibling(path);

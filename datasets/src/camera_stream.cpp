@@ -13,8 +13,17 @@ cv::Mat CameraStream::loadImage(std::size_t i, bool color) const {
   }
   const std::string& path = frames[i].image_path;
   if (!std::filesystem::exists(path)) throw InputError(path, 0, "", "image listed but absent");
+  // The flags fix the channels (1 gray, 3 BGR) and the depth (8 bits) whatever the file holds.
   cv::Mat image = cv::imread(path, color ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);
-  if (image.empty()) throw InputError(path, 0, "", "image could not be decoded");
+  if (image.empty()) throw InputError(path, 0, "", "image could not be decoded (truncated or not an image?)");
+  // Intrinsics are in pixels of the calibrated size: any other size would be used
+  // with the wrong camera model without a word.
+  const CameraIntrinsics& k = calibration.intrinsics;
+  if (k.width > 0 && k.height > 0 && (image.cols != k.width || image.rows != k.height)) {
+    throw InputError(path, 0, "", "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                                      " pixels but the calibration of " + calibration.name + " says " +
+                                      std::to_string(k.width) + "x" + std::to_string(k.height) + " (resolution)");
+  }
   return image;
 }
 

@@ -12,6 +12,7 @@
 
 #include "ssf/datasets/csv_reader.h"
 #include "ssf/datasets/euroc.h"
+#include "ssf/datasets/imu_limits.h"
 #include "ssf/datasets/sensor_yaml.h"
 #include "ssf/estimator/input_error.h"
 
@@ -67,7 +68,7 @@ fs::path findMav0(const fs::path& root) {
                    "not an EuRoC ASL folder: expected mav0/ holding imu0/ (and cam0/, state_groundtruth_estimate0/)");
 }
 
-std::vector<ImuSample> readImuCsv(const fs::path& path) {
+std::vector<ImuSample> readImuCsv(const fs::path& path, const ImuLimits& limits) {
   CsvReader csv(path.string());
   std::vector<ImuSample> samples;
   // 200 Hz rows are ~130 bytes; reserving from the file size avoids regrowth on long flights.
@@ -80,10 +81,16 @@ std::vector<ImuSample> readImuCsv(const fs::path& path) {
     ImuSample& s = samples.emplace_back();
     s.t_ns = csv.int64(0, kImuColumns[0]);
     time.check(csv, s.t_ns);
-    for (int i = 0; i < 3; ++i) s.gyro[i] = csv.number(static_cast<std::size_t>(1 + i), kImuColumns[1 + i]);
-    for (int i = 0; i < 3; ++i) s.accel[i] = csv.number(static_cast<std::size_t>(4 + i), kImuColumns[4 + i]);
+    for (int i = 0; i < 3; ++i) {
+      s.gyro[i] = csv.number(static_cast<std::size_t>(1 + i), kImuColumns[1 + i]);
+      requirePlausibleImu(csv, kImuColumns[1 + i], s.gyro[i], ImuQuantity::kAngularRate, limits);
+    }
+    for (int i = 0; i < 3; ++i) {
+      s.accel[i] = csv.number(static_cast<std::size_t>(4 + i), kImuColumns[4 + i]);
+      requirePlausibleImu(csv, kImuColumns[4 + i], s.accel[i], ImuQuantity::kAcceleration, limits);
+    }
   }
-  if (samples.empty()) throw InputError(path.string(), 0, "", "no IMU samples");
+  if (samples.empty()) throw InputError(path.string(), 0, "", "no IMU samples (only a header?)");
   return samples;
 }
 
@@ -170,6 +177,11 @@ CameraStream readCamera(const fs::path& folder, const std::string& name) {
     if (!exists) csv.fail("filename", "image listed but absent: " + image.string());
     frame.image_path = image.string();
   }
+  // As for imu0/data.csv: a camera folder listing no image is a broken export, not a camera.
+  if (stream.frames.empty()) {
+    throw InputError((folder / "data.csv").string(), 0, "", "no image rows (only a header?); remove " + name +
+                                                                "/ if the dataset has no such camera");
+  }
   return stream;
 }
 
@@ -190,7 +202,7 @@ Sequence readEurocAsl(const fs::path& root) {
   requireFile(imu_folder / "data.csv", "the IMU samples " + imu_layout);
   requireFile(imu_folder / "sensor.yaml", "the IMU calibration " + imu_layout);
   sequence.imu_calibration = readImuSensorYaml(imu_folder / "sensor.yaml", "imu0");
-  sequence.imu = readImuCsv(imu_folder / "data.csv");
+  sequence.imu = readImuCsv(imu_folder / "data.csv", readImuLimits(imu_folder / "sensor.yaml"));
 
   for (int i = 0;; ++i) {
     const std::string name = "cam" + std::to_string(i);

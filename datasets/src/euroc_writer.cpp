@@ -135,6 +135,16 @@ std::string groundTruthCsv(const std::vector<GroundTruthState>& states) {
 }  // namespace
 
 void writeStateCsv(const std::vector<GroundTruthState>& states, const fs::path& path) {
+  // A diverged estimate must fail loudly, never reach a file as "nan" rows.
+  for (const GroundTruthState& s : states) {
+    const bool finite = s.T_W_B.translation().allFinite() && s.T_W_B.rotation().coeffs().allFinite() &&
+                        (!s.v_W || s.v_W->allFinite()) && (!s.gyro_bias || s.gyro_bias->allFinite()) &&
+                        (!s.accel_bias || s.accel_bias->allFinite());
+    if (!finite) {
+      throw InputError(path.string(), 0, "", "not written: the state at t = " + std::to_string(s.t_ns) +
+                                                 " ns is not finite; the estimate diverged");
+    }
+  }
   writeFileAtomically(path, [&](std::ostream& out) { out << groundTruthCsv(states); });
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "ssf/datasets/csv_reader.h"
+#include "ssf/datasets/imu_limits.h"
 #include "ssf/datasets/kitti_raw.h"
 #include "ssf/estimator/input_error.h"
 
@@ -80,6 +81,10 @@ OxtsPacket readOxtsPacket(const std::filesystem::path& path) {
   for (std::size_t i = 3; i < 6; ++i) {
     if (std::abs(v[i]) > 2 * kPi + 1e-6) reader.fail(kNames[i], "angle beyond +-2 pi rad (degrees?)");
   }
+  // ax..au [m/s^2], wx..wu [rad/s]: the generous bounds (KITTI states no sensor range).
+  const ImuLimits limits;
+  for (std::size_t i = 11; i < 17; ++i) requirePlausibleImu(reader, kNames[i], v[i], ImuQuantity::kAcceleration, limits);
+  for (std::size_t i = 17; i < 23; ++i) requirePlausibleImu(reader, kNames[i], v[i], ImuQuantity::kAngularRate, limits);
   OxtsPacket p;
   p.lat = v[0], p.lon = v[1], p.alt = v[2];
   p.roll = v[3], p.pitch = v[4], p.yaw = v[5];

@@ -258,6 +258,24 @@ ImuCalibration parseImuSensorYaml(const std::string& text, const std::string& fi
   return calibration;
 }
 
+ImuLimits parseImuLimits(const std::string& text, const std::string& file_label) {
+  const YamlFields yaml(file_label, loadYaml(text, file_label));
+  ImuLimits limits;
+  const YAML::Node accel = yaml.root()["accelerometer_range"];
+  if (accel.IsDefined() && !accel.IsNull()) {
+    limits.accel_mps2 = yaml.positive(yaml.root(), "accelerometer_range");
+    limits.accel_from_sensor = true;
+  }
+  const YAML::Node gyro = yaml.root()["gyroscope_range"];
+  if (gyro.IsDefined() && !gyro.IsNull()) {
+    limits.gyro_radps = yaml.positive(yaml.root(), "gyroscope_range");
+    limits.gyro_from_sensor = true;
+  }
+  return limits;
+}
+
+ImuLimits readImuLimits(const std::filesystem::path& path) { return parseImuLimits(readText(path), path.string()); }
+
 CameraCalibration readCameraSensorYaml(const std::filesystem::path& path, const std::string& name) {
   return parseCameraSensorYaml(readText(path), path.string(), name);
 }

@@ -187,6 +187,18 @@ void writeEurocCsv(const Trajectory& trajectory, std::ostream& out) {
   }
 }
 
+/// A diverged estimate must fail loudly, never reach a file as "nan" rows.
+void requireFinitePoses(const Trajectory& trajectory, const std::filesystem::path& path) {
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    const SE3& T = trajectory[i].T_W_B;
+    if (T.translation().allFinite() && T.rotation().coeffs().allFinite()) continue;
+    throw InputError(path.string(), 0, "",
+                     "not written: pose " + std::to_string(i + 1) + " of " + std::to_string(trajectory.size()) +
+                         " (t = " + formatNsAsSeconds(trajectory[i].t_ns) +
+                         " s) is not finite; the estimate diverged");
+  }
+}
+
 }  // namespace
 
 std::optional<TimestampNs> parseSecondsAsNs(std::string_view text) {
@@ -300,6 +312,7 @@ Trajectory readTrajectory(const std::filesystem::path& path, TrajectoryFormat fo
 
 void writeTrajectory(const Trajectory& trajectory, const std::filesystem::path& path, TrajectoryFormat format,
                      const std::optional<std::filesystem::path>& kitti_times_out) {
+  requireFinitePoses(trajectory, path);
   switch (format) {
     case TrajectoryFormat::kTum: writeFileAtomically(path, [&](std::ostream& out) { writeTum(trajectory, out); }); break;
     case TrajectoryFormat::kKitti: writeFileAtomically(path, [&](std::ostream& out) { writeKitti(trajectory, out); }); break;

@@ -58,6 +58,8 @@ Table familyTable(const ComparisonInput& input, const Cells& cells);            
 Table failuresTable(const ComparisonInput& input);
 /// Runs that finished after re-initializing, with the estimator's reasons.
 Table degradedTable(const ComparisonInput& input);
+/// Inputs (dataset x condition x seed) with frames of no usable texture, and how many.
+Table blankFramesTable(const ComparisonInput& input);
 Table robustnessTable(const ComparisonInput& input, const Cells& cells, std::size_t condition);
 std::vector<Table> perLabelTables(const ComparisonInput& input, const Cells& cells, std::size_t condition);
 

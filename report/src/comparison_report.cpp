@@ -114,6 +114,13 @@ Section failures(const ComparisonInput& input, const Cells& cells) {
                                        : std::to_string(degraded) + " of the runs that finished re-initialized on the "
                                                                     "way (degraded); they are listed below.");
   if (degraded > 0) s.tables.push_back(comparison::degradedTable(input));
+  std::size_t blank = 0;
+  for (const ComparisonRun& r : input.runs) blank += r.frames_textureless > 0 ? 1 : 0;
+  if (blank > 0) {
+    s.paragraphs.push_back(std::to_string(blank) + " runs were fed frames with no usable texture (blank images); "
+                                                   "the inputs are listed below.");
+    s.tables.push_back(comparison::blankFramesTable(input));
+  }
   return s;
 }
 

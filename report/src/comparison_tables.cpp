@@ -3,7 +3,9 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
+#include <tuple>
 
 #include "comparison_parts.h"
 
@@ -339,6 +341,28 @@ Table degradedTable(const ComparisonInput& input) {
   }
   t.note = "Their numbers count in the tables, marked \"(N resets)\"; more re-initializations than the experiment's "
            "failure.max_resets_per_minute (one is always allowed in a sequence shorter than a minute) make a run Fail.";
+  return t;
+}
+
+Table blankFramesTable(const ComparisonInput& input) {
+  // Blank frames are a property of the input, not of the estimator: one row per input.
+  std::map<std::tuple<std::size_t, std::size_t, std::uint64_t>, std::size_t> blank;
+  for (const ComparisonRun& run : input.runs) {
+    if (run.frames_textureless == 0) continue;
+    std::size_t& count = blank[{run.dataset, run.condition, run.seed}];
+    count = std::max(count, run.frames_textureless);
+  }
+  Table t;
+  t.id = "blank_frames";
+  t.title = "Inputs with blank frames (no usable texture)";
+  t.columns = {"dataset", "condition", "seed", "frames"};
+  for (const auto& [where, count] : blank) {
+    const auto& [dataset, condition, seed] = where;
+    t.rows.push_back({input.datasets[dataset].name, input.conditions[condition].name, std::to_string(seed),
+                      Cell(static_cast<double>(count), 0)});
+  }
+  t.note = "Frames whose grey levels hardly vary (all black, constant): the camera saw nothing there, and every "
+           "estimator ran on regardless. A warning, not a failure; the runs count in the tables.";
   return t;
 }
 

@@ -13,7 +13,8 @@ ssf_add_gtest(NAME datasets_kitti_raw_test
 # EuRoC ASL reader/writer, sensor.yaml, stream statistics (small fixtures in temp folders).
 ssf_add_gtest(NAME datasets_euroc_test
   SOURCES euroc_reader_test.cpp euroc_writer_test.cpp sensor_yaml_test.cpp sequence_stats_test.cpp
-  LINK ssf::datasets opencv_core
+          input_limits_test.cpp
+  LINK ssf::datasets opencv_core opencv_imgcodecs
   LABELS datasets unit)
 
 # The same on the real EuRoC excerpts in ../shared/data (skips when absent).

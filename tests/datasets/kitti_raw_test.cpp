@@ -267,6 +267,8 @@ TEST(KittiOxts, PacketFieldsAndMalformedLines) {
   bad("flag.txt", replaceField(26, "10.5"), 1, "numsats");
   bad("lat.txt", replaceField(0, "95.0"), 1, "lat");
   bad("degrees.txt", replaceField(5, "-149.5"), 1, "yaw");
+  bad("accel.txt", replaceField(13, "1e4"), 1, "az");    // beyond the 50 g plausibility bound
+  bad("gyro.txt", replaceField(18, "-75"), 1, "wy");     // beyond 50 rad/s
   bad("two.txt", good + "\n\n" + good + "\n", 3, "");
   bad("empty.txt", "", 0, "");
 }

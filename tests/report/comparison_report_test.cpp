@@ -151,6 +151,20 @@ TEST(ComparisonReport, FamiliesAndFailuresUnderAll) {
   EXPECT_EQ(doc.data["runs"][5]["status"], "Fail");
 }
 
+TEST(ComparisonReport, BlankFramesAreListedOncePerInput) {
+  ComparisonInput in = sampleInput();
+  EXPECT_EQ(findTable(buildComparisonReport(in), "blank_frames"), nullptr);  // none: no table
+  in.runs[2].frames_textureless = 40;  // car / all / seed 1, fed to both estimators
+  in.runs[4].frames_textureless = 40;
+  const Document doc = buildComparisonReport(in);
+  const Table* blank = findTable(doc, "blank_frames");
+  ASSERT_NE(blank, nullptr);
+  ASSERT_EQ(blank->rows.size(), 1u);
+  EXPECT_EQ(blank->rows[0][0].text, "car");
+  EXPECT_EQ(blank->rows[0][1].text, "all");
+  EXPECT_EQ(blank->rows[0][3].text, "40");
+}
+
 TEST(ComparisonReport, FamilyNames) {
   EXPECT_EQ(estimatorFamily("msckf"), "classical");
   EXPECT_EQ(estimatorFamily("optimizer-classical"), "classical");

@@ -8,6 +8,15 @@ ssf_add_gtest(NAME tools_cli_inspect_test
 target_compile_definitions(tools_cli_inspect_test PRIVATE SSF_CLI_PATH="$<TARGET_FILE:ssf>")
 add_dependencies(tools_cli_inspect_test ssf)
 
+# Bad input, faults and limits (issue 22): one table of broken datasets and command lines.
+ssf_add_gtest(NAME tools_cli_bad_input_test
+  SOURCES cli_bad_input_test.cpp
+  LINK nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs
+  LABELS tools cli)
+target_compile_definitions(tools_cli_bad_input_test PRIVATE SSF_CLI_PATH="$<TARGET_FILE:ssf>")
+target_include_directories(tools_cli_bad_input_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/ssf)
+add_dependencies(tools_cli_bad_input_test ssf)
+
 # `ssf run` end to end (run_cli_test.cmake): simulate once (fixture), then run cases on it.
 set(SSF_RUN_TEST_DIR "${CMAKE_CURRENT_BINARY_DIR}/run_cli")
 add_test(NAME tools_run_simulate_mav

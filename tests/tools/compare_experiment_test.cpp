@@ -146,6 +146,34 @@ TEST(CompareExperiment, RelativePathsStartAtTheFilesFolder) {
   EXPECT_TRUE(x.datasets[0].optional);
 }
 
+TEST(CompareExperiment, AbsentDatasetFailsAtItsLineUnlessOptional) {
+  const InputError e = errorOf("datasets:\n  - {name: a, profile: car}\n  - {name: real, kind: folder, path: /no/such/V1}\n"
+                               "estimators: [msckf]\n");
+  EXPECT_EQ(e.line(), 3) << e.what();
+  EXPECT_EQ(e.field(), "datasets[1].path") << e.what();
+  EXPECT_NE(e.problem().find("/no/such/V1"), std::string::npos) << e.what();
+  const InputError motion = errorOf("datasets:\n  - {name: k, kind: real_motion, trajectory: /no/poses.txt,\n"
+                                    "     times: /no/times.txt}\nestimators: [msckf]\n");
+  EXPECT_EQ(motion.field(), "datasets[0].trajectory") << motion.what();
+  EXPECT_NO_THROW(parse("datasets:\n  - {name: real, kind: folder, path: /no/such/V1, optional: true}\n"
+                        "estimators: [msckf]\n"));
+}
+
+TEST(CompareExperiment, MisspeltEstimatorIsAnErrorUnlikeAnUnbuiltOne) {
+  const InputError e = errorOf("datasets:\n  - {name: car, profile: car}\nestimators:\n  - msckf\n  - mskcf\n");
+  EXPECT_EQ(e.line(), 5) << e.what();
+  EXPECT_EQ(e.field(), "estimators[1]") << e.what();
+  EXPECT_NE(e.problem().find("unknown estimator 'mskcf'"), std::string::npos) << e.what();
+  // Under `unregistered_estimators: fail` too: that policy is for names this build lacks.
+  const InputError map = errorOf("datasets:\n  - {name: car, profile: car}\nunregistered_estimators: fail\n"
+                                 "estimators:\n  - {name: neural-sfot, label: x}\n  - msckf\n");
+  EXPECT_EQ(map.line(), 5) << map.what();
+  // A real name this build lacks is skipped with a note, as before.
+  const Experiment x = parse("datasets:\n  - {name: car, profile: car}\nestimators: [msckf, neural-soft]\n");
+  ASSERT_EQ(x.skipped_estimators.size(), 1u);
+  EXPECT_EQ(x.skipped_estimators[0].name, "neural-soft");
+}
+
 TEST(CompareExperiment, ErrorsNameLineAndKey) {
   InputError e = errorOf(std::string(kMinimal) + "conditions:\n  - normal\n  - foggy\n");
   EXPECT_EQ(e.file(), "test.yaml");

@@ -30,6 +30,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_values.h"
 #include "commands.h"
 #include "compare_baselines.h"
 #include "compare_datasets.h"
@@ -137,6 +138,9 @@ void saveExperimentText(const CompareOptions& o, const std::filesystem::path& ou
 /// Renders what is not cached and reads every dataset once.
 std::vector<PreparedDataset> prepareDatasets(const Experiment& experiment, const std::filesystem::path& out,
                                              std::size_t jobs) {
+  for (const std::string& name : removeStaleRenders(out / "datasets")) {
+    std::cout << "  removed " << name << " (left by a comparison that was killed)\n";
+  }
   std::vector<PreparedDataset> datasets(experiment.datasets.size());
   std::mutex mutex;
   parallelFor(datasets.size(), jobs, [&](std::size_t i) {
@@ -357,8 +361,8 @@ int runCompare(const CompareOptions& o) {
   const Experiment experiment = loadFor(o);
   const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   const std::filesystem::path out(o.out);
+  requireCreatable(out / "report.html", "--out");
   std::filesystem::create_directories(out);
-  saveExperimentText(o, out);
   std::cout << "ssf compare: experiment '" << experiment.name << "' (" << experiment.source << "), "
             << experiment.datasets.size() << " datasets, " << experiment.conditions.size() << " conditions, "
             << experiment.estimators.size() << " estimators, " << experiment.seeds.size() << " seeds, " << jobs
@@ -370,6 +374,7 @@ int runCompare(const CompareOptions& o) {
   const auto datasets_start = std::chrono::steady_clock::now();
   const std::vector<PreparedDataset> datasets = prepareDatasets(experiment, out, jobs);
   const double datasets_s = secondsSince(datasets_start);
+  saveExperimentText(o, out);  // once the datasets are there: a failed start leaves no experiment.yaml
 
   const auto runs_start = std::chrono::steady_clock::now();
   Grid grid = planGrid(experiment, datasets, out, o.fresh, shard);
@@ -424,7 +429,8 @@ Command registerCompare(CLI::App& app) {
                   "Experiment YAML (config/experiments/); default: the embedded default.yaml")
       ->check(CLI::ExistingFile);
   sub->add_option("--out,-o", options->out, "Output folder (report, cache of datasets and runs)");
-  sub->add_option("--jobs,-j", options->jobs, "Runs in parallel (default: the number of cores)");
+  sub->add_option("--jobs,-j", options->jobs, "Runs in parallel (default: the number of cores)")
+      ->check(WholeNumber(0, 4096));
   sub->add_flag("--fresh", options->fresh, "Rerun every estimator even when a cached result matches");
   sub->add_flag("--no-plots", options->no_plots, "Do not render figures with gnuplot");
   sub->add_flag("--self-contained", options->self_contained,

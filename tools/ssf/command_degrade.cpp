@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "cli_values.h"
 #include "commands.h"
 #include "progress.h"
 #include "ssf/datasets/atomic_output.h"
@@ -52,6 +53,7 @@ int runDegrade(const DegradeOptions& options) {
   if (std::filesystem::exists(options.output)) {
     throw InputError(options.output, 0, "", "output already exists; choose a new folder or remove it");
   }
+  requireCreatable(options.output, "--out");
   const DegradationConfig config = effectiveConfig(options);
   std::cout << "# effective degradation config\n" << toYaml(config);
 
@@ -91,7 +93,8 @@ Command registerDegrade(CLI::App& app) {
   sub->add_option("--config", options->config_file, "Degradation YAML (config/degradations/)")
       ->check(CLI::ExistingFile)
       ->excludes(preset);
-  sub->add_option("--seed", options->seed, "Seed for every random choice (overrides the config's)");
+  sub->add_option("--seed", options->seed, "Seed for every random choice (overrides the config's)")
+      ->check(WholeNumber());
   sub->add_flag("--color", options->color, "Load and write colour images");
   return {sub, [options] { return runDegrade(*options); }};
 }

@@ -4,6 +4,7 @@
 // --json and a Markdown/HTML report with plots with --report.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_values.h"
 #include "commands.h"
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/datasets/trajectory.h"
@@ -124,7 +126,21 @@ void printTable(std::ostream& out, const evaluation::EvaluationResult& r) {
   }
 }
 
+/// Positions fix an alignment only from three poses on: through two, the rotation about
+/// the line joining them is free (Umeyama then returns any, e.g. a 180 deg flip). One pose
+/// aligns by its own orientation (se3, posyaw) but says nothing of scale (sim3).
+void requireEnoughPosesToAlign(evaluation::AlignmentMethod method, std::size_t poses, const std::string& estimate) {
+  if (method == evaluation::AlignmentMethod::kNone || poses >= 3) return;
+  if (poses == 1 && method != evaluation::AlignmentMethod::kSim3) return;
+  throw InputError(estimate, 0, "--align",
+                   evaluation::toString(method) + " alignment on " + std::to_string(poses) +
+                       (poses == 1 ? " pose" : " poses") +
+                       " is undetermined: it needs at least 3 associated poses (or use --align none)");
+}
+
 int run(const EvaluateCliOptions& o) {
+  if (!o.json.empty()) requireWritableFile(o.json, "--json");
+  if (!o.report.empty()) requireCreatable(std::filesystem::path(o.report) / "report.html", "--report");
   const TrajectoryFormat gt_format = resolveFormat(o.gt_format, o.format, o.gt);
   const TrajectoryFormat est_format = resolveFormat(o.est_format, o.format, o.est);
   const Trajectory gt = load(o.gt, gt_format, o.gt_times);
@@ -138,10 +154,12 @@ int run(const EvaluateCliOptions& o) {
   options.alignment = *method;
   options.align_first_n = o.align_first;
   options.association.interpolate = !o.nearest;
+  if (o.align_first > 0) requireEnoughPosesToAlign(*method, o.align_first, o.est);
 
   const evaluation::EvaluationResult result =
       evaluation::evaluate(gt, est, options, labels, {o.gt, timeUnit(gt_format, o.gt_times)},
                            {o.est, timeUnit(est_format, o.est_times)});
+  requireEnoughPosesToAlign(result.alignment_method, result.aligned_on, o.est);
 
   std::cout << "ground truth: " << o.gt << " (" << gt.size() << " poses, " << toString(gt_format) << ")\n"
             << "estimate:     " << o.est << " (" << est.size() << " poses, " << toString(est_format) << ")\n"
@@ -184,7 +202,8 @@ Command registerEvaluate(CLI::App& app) {
   sub->add_option("--gt-times", options->gt_times, "KITTI times file of the ground truth")->check(CLI::ExistingFile);
   sub->add_option("--est-times", options->est_times, "KITTI times file of the estimate")->check(CLI::ExistingFile);
   sub->add_option("--align", options->align, "Alignment: none, se3, sim3, posyaw")->capture_default_str();
-  sub->add_option("--align-first", options->align_first, "Align on the first N associated poses (0 = all)");
+  sub->add_option("--align-first", options->align_first, "Align on the first N associated poses (0 = all)")
+      ->check(WholeNumber());
   sub->add_option("--labels", options->labels, "Degradation labels CSV (split every metric)")->check(CLI::ExistingFile);
   sub->add_option("--json", options->json, "Write every number as JSON here");
   sub->add_flag("--json-series", options->with_series, "Include per-sample errors and the trajectory in the JSON");

@@ -1,5 +1,7 @@
-// `ssf inspect DATASET`: what a dataset holds before anything is run on it — stream
-// counts, durations, rates, gaps and dropped samples, calibration, ground-truth coverage.
+// `ssf inspect DATASET [--decode]`: what a dataset holds before anything is run on it —
+// stream counts, durations, rates, gaps and dropped samples, calibration, ground-truth
+// coverage; with --decode also every image opened (unreadable or mis-sized ones listed,
+// exit 2 when there is any; blank ones counted).
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -9,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "inspect_decode.h"
+#include "progress.h"
 #include "ssf/datasets/dataset.h"
 #include "ssf/datasets/sequence_stats.h"
 
@@ -18,6 +22,7 @@ namespace {
 struct InspectOptions {
   std::string dataset;      ///< dataset folder (EuRoC ASL or KITTI raw)
   bool json = false;        ///< print JSON instead of text
+  bool decode = false;      ///< open every image (slow: one decode per frame)
   double gap_factor = 1.5;  ///< interval > gap_factor x median period counts as a gap [-]
 };
 
@@ -162,16 +167,48 @@ nlohmann::json toJson(const std::string& path, DatasetKind kind, const Sequence&
   return j;
 }
 
+constexpr std::size_t kProblemsListed = 20;  // the rest are counted, not listed
+
+nlohmann::json decodeJson(const DecodeReport& report) {
+  return {{"images", report.images}, {"textureless", report.textureless}, {"problems", report.problems}};
+}
+
+void printDecode(std::ostream& out, const DecodeReport& report) {
+  out << "images\n  decoded " << report.images << ": " << report.problems.size() << " unreadable or mis-sized, "
+      << report.textureless << " blank (no usable texture)\n";
+  for (std::size_t i = 0; i < report.problems.size() && i < kProblemsListed; ++i) {
+    out << "  " << report.problems[i] << "\n";
+  }
+  if (report.problems.size() > kProblemsListed) out << "  ... and " << report.problems.size() - kProblemsListed << " more\n";
+}
+
 int runInspect(const InspectOptions& options) {
   const Sequence sequence = readDataset(options.dataset);
   const DatasetKind kind = detectDataset(options.dataset).value_or(DatasetKind::kEurocAsl);
   SequenceStatsOptions stats_options;
   stats_options.gap_factor = options.gap_factor;
   const SequenceStats stats = computeSequenceStats(sequence, stats_options);
+  DecodeReport decoded;
+  if (options.decode) {
+    ProgressPrinter progress("decode");
+    decoded = decodeAllImages(sequence, [&](std::size_t done, std::size_t total) { progress.update(done, total); });
+  }
   if (options.json) {
-    std::cout << toJson(options.dataset, kind, sequence, stats).dump(2) << "\n";
+    nlohmann::json j = toJson(options.dataset, kind, sequence, stats);
+    if (options.decode) j["decode"] = decodeJson(decoded);
+    std::cout << j.dump(2) << "\n";
   } else {
     printText(std::cout, options.dataset, kind, sequence, stats);
+    if (options.decode) printDecode(std::cout, decoded);
+  }
+  if (!decoded.problems.empty()) {
+    std::cerr << "ssf inspect: error: " << decoded.problems.size() << " of " << decoded.images
+              << " images are unreadable or not the calibrated size (first: " << decoded.problems.front() << ")\n";
+    return 2;
+  }
+  if (decoded.textureless > 0) {
+    std::cerr << "ssf inspect: warning: " << decoded.textureless << " of " << decoded.images
+              << " images have no usable texture (blank or constant)\n";
   }
   return 0;
 }
@@ -183,6 +220,8 @@ Command registerInspect(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("inspect", "Summarise a dataset: streams, rates, gaps, calibration, ground truth");
   sub->add_option("dataset", options->dataset, "dataset folder (EuRoC ASL or KITTI raw)")->required();
   sub->add_flag("--json", options->json, "print JSON instead of text");
+  sub->add_flag("--decode", options->decode,
+                "open every image: list unreadable or mis-sized ones (exit 2 if any), count blank ones");
   sub->add_option("--gap-factor", options->gap_factor, "interval > factor x median period counts as a gap")
       ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_values.h"
 #include "commands.h"
 #include "progress.h"
 #include "ssf/learned/flow_pretraining.h"
@@ -105,7 +106,7 @@ Command registerPretrainFlow(CLI::App& app) {
   sub->add_option("--val", options->val, "Held-out validation ASL folders with flow")->required();
   sub->add_option("--out", options->out, "Encoder file to write (best validation EPE)")->required();
   sub->add_option("--epochs", options->epochs, "Epochs (overrides the config)");
-  sub->add_option("--seed", options->seed, "Seed (overrides the config)");
+  sub->add_option("--seed", options->seed, "Seed (overrides the config)")->check(WholeNumber());
   sub->add_option("--threads", options->threads, "Torch threads (overrides the config)");
   sub->add_option("--lr", options->learning_rate, "Adam learning rate (overrides the config)");
   sub->add_option("--batch", options->batch, "Frame pairs per step")->check(CLI::PositiveNumber);

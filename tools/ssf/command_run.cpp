@@ -13,9 +13,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
+#include "cli_values.h"
 #include "commands.h"
 #include "estimator_factory.h"
 #include "run_pipeline.h"
@@ -72,10 +74,20 @@ std::optional<DegradationConfig> degradationConfig(const RunOptions& options) {
   return config;
 }
 
+/// Every output is checked before the (long) run, not found unwritable after it.
+void requireWritableOutputs(const RunOptions& options) {
+  requireWritableFile(options.output, "--out");
+  for (const auto& [path, option] : {std::pair{&options.diagnostics, "--diagnostics"}, {&options.states, "--states"},
+                                     {&options.measurements, "--measurements"}}) {
+    if (!path->empty()) requireWritableFile(*path, option);
+  }
+}
+
 int runRun(const RunOptions& options) {
   if (!std::filesystem::exists(options.dataset)) {
     throw InputError(options.dataset, 0, "", "dataset folder does not exist");
   }
+  requireWritableOutputs(options);
   const std::optional<DegradationConfig> degradation = degradationConfig(options);
   const Sequence sequence = readDataset(options.dataset);
   const bool from_ground_truth = options.init == "ground-truth";
@@ -122,6 +134,11 @@ int runRun(const RunOptions& options) {
   for (const FailureEvent& f : result.diagnostics.failures) {
     std::cout << "  failure at " << formatNsAsSeconds(f.t_ns) << " s: " << f.reason << "\n";
   }
+  if (pipeline.frames_textureless > 0) {
+    std::cerr << "ssf run: warning: " << pipeline.frames_textureless << " of " << result.diagnostics.frames
+              << " frames have no usable texture (blank or constant images, e.g. all black): the camera saw "
+                 "nothing there (frames_textureless in the diagnostics)\n";
+  }
   if (!result.diagnostics.initialized_at_ns) {
     std::cerr << "ssf run: warning: the estimator never initialized; the trajectory is empty\n";
   }
@@ -147,7 +164,7 @@ Command registerRun(CLI::App& app) {
   sub->add_option("--degrade-config", options->degrade_config, "Degrade on the fly with this YAML (config/degradations/)")
       ->check(CLI::ExistingFile)
       ->excludes(preset);
-  sub->add_option("--seed", options->seed, "Seed of the degradations (overrides the config's)");
+  sub->add_option("--seed", options->seed, "Seed of the degradations (overrides the config's)")->check(WholeNumber());
   sub->add_option("--init", options->init, "Initialization: static, ground-truth (benchmarking)")
       ->capture_default_str()
       ->check(CLI::IsMember({"static", "ground-truth"}));

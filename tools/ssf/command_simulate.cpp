@@ -12,7 +12,6 @@
 //    fits a spline to a KITTI odometry drive, synthesizes 100 Hz IMU and renders 10 Hz
 //    images (camera and IMU mounting: config/simulator/kitti_cam0.yaml; IMU noise and
 //    render settings: the car profile YAML); default 620x188 (half of 1241x376).
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -21,8 +20,10 @@
 #include <string>
 #include <vector>
 
+#include "cli_values.h"
 #include "commands.h"
 #include "progress.h"
+#include "ssf/datasets/atomic_output.h"
 #include "ssf/datasets/sensor_yaml.h"
 #include "ssf/estimator/input_error.h"
 #include "ssf/simulator/flow_ground_truth.h"
@@ -69,15 +70,15 @@ std::filesystem::path defaultConfigPath(const std::string& profile) {
   return defaultConfigFile(std::filesystem::path("simulator") / (profile + ".yaml"));
 }
 
+/// --resolution was checked by ImageSize() when the command line was parsed.
 void parseResolution(const std::string& text, int* width, int* height) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 16 ||
-      h < 16 || w > 8192 || h > 8192) {
-    throw InputError("command line", 0, "--resolution", "must be WxH with 16..8192 pixels each, got '" + text + "'");
-  }
-  *width = w;
-  *height = h;
+  if (!parseImageSize(text, width, height)) throw InputError("command line", 0, "--resolution", "bad size '" + text + "'");
+}
+
+/// --out is checked before rendering, not when the first file is written.
+void requireNewOutputFolder(const std::string& out) {
+  if (std::filesystem::exists(out)) throw InputError(out, 0, "--out", "already exists");
+  requireCreatable(out, "--out");
 }
 
 /// Profile YAML for the real-motion modes (render and IMU settings, seed).
@@ -118,7 +119,7 @@ int runRealMotion(const SimulateOptions& o) {
   if (!o.profile.empty()) throw InputError("command line", 0, "--profile", "cannot be combined with --trajectory");
   if (o.duration_s) throw InputError("command line", 0, "--duration", "real motions use --max-frames instead");
   if (o.flow) throw InputError("command line", 0, "--flow", "is not available with --trajectory yet");
-  if (std::filesystem::exists(o.out)) throw InputError(o.out, 0, "--out", "already exists");
+  requireNewOutputFolder(o.out);
   ProgressPrinter progress("simulate");
   auto report = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
   if (std::filesystem::is_directory(o.trajectory)) {
@@ -189,13 +190,10 @@ int runSimulate(const SimulateOptions& o) {
   }
   if (o.seed) config.seed = *o.seed;
   if (o.threads) config.render.threads = *o.threads;
-  if (o.duration_s) {
-    if (!(*o.duration_s >= 0.5)) throw InputError("command line", 0, "--duration", "must be >= 0.5 s");
-    config.duration_s = *o.duration_s;
-  }
+  if (o.duration_s) config.duration_s = *o.duration_s;  // range checked when parsed (cli_values.h)
   if (!o.resolution.empty()) parseResolution(o.resolution, &config.camera.width, &config.camera.height);
   if (o.color) config.camera.color = true;
-  if (std::filesystem::exists(o.out)) throw InputError(o.out, 0, "--out", "already exists");
+  requireNewOutputFolder(o.out);
 
   std::cerr << "ssf simulate: profile " << o.profile << ", seed " << config.seed << ", " << config.duration_s
             << " s, " << config.camera.width << "x" << config.camera.height << " at " << config.camera.rate_hz
@@ -219,10 +217,12 @@ Command registerSimulate(CLI::App& app) {
       ->check(CLI::IsMember({"car", "mav", "handheld"}));
   sub->add_option("--out", options->out, "Output folder (must not exist)")->required();
   sub->add_option("--config", options->config, "Profile YAML (default: config/simulator/<profile>.yaml)");
-  sub->add_option("--seed", options->seed, "Seed of the world, motion and noise");
-  sub->add_option("--duration", options->duration_s, "Duration [s]");
+  sub->add_option("--seed", options->seed, "Seed of the world, motion and noise")->check(WholeNumber());
+  sub->add_option("--duration", options->duration_s, "Duration [s]")
+      ->check(FiniteNumber(kMinDurationS, kMaxDurationS));
   sub->add_option("--resolution", options->resolution,
-                  "Image size WxH [px] (--trajectory defaults: EuRoC 376x240, KITTI 620x188)");
+                  "Image size WxH [px] (--trajectory defaults: EuRoC 376x240, KITTI 620x188)")
+      ->check(ImageSize());
   sub->add_flag("--color", options->color, "Write colour (BGR) images");
   sub->add_flag("--flow", options->flow, "Also write exact optical flow per frame pair (.flo + validity PNG) to mav0/flow0");
   sub->add_option("--trajectory", options->trajectory,
@@ -231,7 +231,8 @@ Command registerSimulate(CLI::App& app) {
   sub->add_option("--camera", options->camera,
                   "Camera sensor.yaml (T_BS = camera->IMU, intrinsics) for --trajectory "
                   "(default config/simulator/euroc_cam0.yaml or kitti_cam0.yaml)");
-  sub->add_option("--max-frames", options->max_frames, "With --trajectory: render only the first N frames");
+  sub->add_option("--max-frames", options->max_frames, "With --trajectory: render only the first N frames")
+      ->check(WholeNumber());
   sub->add_option("--threads", options->threads,
                   "Render threads per frame (0 = all cores; default: the YAML's render.threads, 1); "
                   "images are byte-identical for any count")

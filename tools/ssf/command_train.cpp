@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_values.h"
 #include "commands.h"
 #include "progress.h"
 #include "ssf/estimator/input_error.h"
@@ -155,7 +156,7 @@ Command registerTrain(CLI::App& app) {
   sub->add_option("--variant", options->variant, "Fusion: vo | direct | soft | hard (overrides the config)")
       ->check(CLI::IsMember({"vo", "direct", "soft", "hard"}));
   sub->add_option("--epochs", options->epochs, "Maximum epochs (overrides the config)");
-  sub->add_option("--seed", options->seed, "Seed (overrides the config)");
+  sub->add_option("--seed", options->seed, "Seed (overrides the config)")->check(WholeNumber());
   sub->add_option("--threads", options->threads, "Torch threads (overrides the config)");
   sub->add_option("--max-frames", options->max_frames, "Use only the first N frames of each sequence");
   sub->add_option("--max-pairs", options->max_pairs,

@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "compare_experiment.h"
 #include "ssf/datasets/sequence.h"
@@ -30,6 +31,11 @@ std::string datasetKey(const DatasetSpec& spec);
 /// Throws InputError for a missing non-optional folder or unreadable data.
 PreparedDataset prepareDataset(const DatasetSpec& spec, const std::filesystem::path& cache_dir,
                                const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// Removes what a killed comparison on this host left in `cache_dir`: render folders
+/// "<name>-<key>.partial-<host>-<pid>..." whose process is gone (another host's, or a
+/// live process's, are left alone). Returns the names removed.
+std::vector<std::string> removeStaleRenders(const std::filesystem::path& cache_dir);
 
 /// Ground truth as a trajectory on the IMU clock (what evaluation compares against).
 Trajectory groundTruthTrajectory(const Sequence& sequence);

@@ -9,6 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "estimator_names.h"
 #include "ssf/degradations/labels.h"
 #include "ssf/estimator/input_error.h"
 #include "ssf/evaluation/alignment.h"
@@ -105,6 +106,14 @@ void parseResolution(const Context& ctx, const YAML::Node& node, const std::stri
   d.height = h;
 }
 
+/// A dataset input that is absent fails at its line before anything is written;
+/// an optional dataset is skipped later, with a note in the report.
+void requirePresent(const Context& ctx, const YAML::Node& node, const std::string& key,
+                    const std::filesystem::path& path, bool optional) {
+  if (optional || std::filesystem::exists(path)) return;
+  ctx.fail(node, key, "does not exist: " + path.string() + " (add optional: true to skip the dataset when absent)");
+}
+
 DatasetSpec parseDataset(const Context& ctx, const YAML::Node& node, std::size_t index) {
   const std::string where = "datasets[" + std::to_string(index) + "]";
   if (!node.IsMap()) ctx.fail(node, where, "must be a map with name, kind, ...");
@@ -146,6 +155,7 @@ DatasetSpec parseDataset(const Context& ctx, const YAML::Node& node, std::size_t
     for (const char* key : {"seed", "duration_s", "resolution", "simulator_config"}) {
       if (node[key]) ctx.fail(node[key], where + "." + key, "is for kind: simulated");
     }
+    requirePresent(ctx, node["path"], where + ".path", d.path, d.optional);
   } else if (kind == "real_motion") {
     d.kind = DatasetSpec::Kind::kRealMotion;
     if (!node["trajectory"]) ctx.fail(node, where + ".trajectory", "is required for a real_motion dataset");
@@ -162,6 +172,8 @@ DatasetSpec parseDataset(const Context& ctx, const YAML::Node& node, std::size_t
     for (const char* key : {"duration_s", "simulator_config", "path"}) {
       if (node[key]) ctx.fail(node[key], where + "." + key, "is not for kind: real_motion");
     }
+    requirePresent(ctx, node["trajectory"], where + ".trajectory", d.trajectory, d.optional);
+    if (node["times"]) requirePresent(ctx, node["times"], where + ".times", d.times, d.optional);
   } else {
     ctx.fail(node["kind"], where + ".kind", "must be simulated, real_motion or folder, got '" + kind + "'");
   }
@@ -443,6 +455,13 @@ Experiment parseExperiment(const std::string& yaml_text, const std::string& sour
     EstimatorSpec e = parseEstimator(ctx, estimators[i], i);
     if (!labels.insert(e.label).second) ctx.fail(estimators[i], "estimators[" + std::to_string(i) + "]", "duplicate estimator '" + e.label + "'");
     const bool known = std::find(registered.begin(), registered.end(), e.request.name) != registered.end();
+    // A typo is an error whatever unregistered_estimators says; that policy is for builds that lack a name.
+    if (!known && !isEstimatorName(e.request.name)) {
+      std::string list;
+      for (const std::string& n : everyEstimatorName()) list += (list.empty() ? "" : ", ") + n;
+      const YAML::Node at = estimators[i].IsMap() && estimators[i]["name"] ? estimators[i]["name"] : estimators[i];
+      ctx.fail(at, "estimators[" + std::to_string(i) + "]", "unknown estimator '" + e.request.name + "' (known: " + list + ")");
+    }
     if (!known && unregistered == "skip") {
       x.skipped_estimators.push_back({e.label, "not registered in this build of ssf"});
       continue;

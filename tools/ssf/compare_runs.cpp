@@ -1,5 +1,6 @@
 #include "compare_runs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <fstream>
@@ -47,6 +48,15 @@ std::string runKey(const Experiment& experiment, const PreparedDataset& dataset,
 
 bool finitePose(const StampedPose& p) {
   return p.T_W_B.translation().allFinite() && p.T_W_B.rotation().coeffs().allFinite();
+}
+
+/// Why a finished run's trajectory fails it ("never initialized", "diverged: ..."); empty when it does not.
+std::string trajectoryProblem(const RunResult& run) {
+  if (!run.diagnostics.initialized_at_ns || run.trajectory.empty()) return "never initialized";
+  for (const StampedPose& pose : run.trajectory) {
+    if (!finitePose(pose)) return "diverged: non-finite pose at t = " + formatNsAsSeconds(pose.t_ns) + " s";
+  }
+  return "";
 }
 
 void writeRecord(const RunSpec& run, const RunRecord& record) {
@@ -146,26 +156,19 @@ RunRecord executeRun(const RunSpec& run, const Experiment& experiment, const Pre
     sources.degradation_source = "condition " + experiment.conditions[run.condition].name;
     record.diagnostics = runDiagnosticsJson(request, sources, sequence, result);
     record.wall_time_s = result.run.wall_time_s;
-    writeTrajectory(result.run.trajectory, run.dir / "trajectory.tum", TrajectoryFormat::kTum);
+    record.reason = trajectoryProblem(result.run);
+    record.ok = record.reason.empty();
+    // A non-finite pose is never written (writeTrajectory refuses it); the record says why.
+    const Trajectory& trajectory = result.run.trajectory;
+    if (std::all_of(trajectory.begin(), trajectory.end(), finitePose)) {
+      writeTrajectory(trajectory, run.dir / "trajectory.tum", TrajectoryFormat::kTum);
+    }
     if (run.degradation) writeLabelsCsv(result.labels, run.dir / "labels.csv");
     if (result.bundle.measurement_rows) {
       writeFileAtomically(run.dir / "measurements.csv", [&](std::ostream& out) {
         for (const std::string& row : result.bundle.measurement_rows()) out << row << "\n";
       });
       record.has_measurements = true;
-    }
-    record.ok = true;
-    if (!result.run.diagnostics.initialized_at_ns || result.run.trajectory.empty()) {
-      record.ok = false;
-      record.reason = "never initialized";
-    } else {
-      for (const StampedPose& pose : result.run.trajectory) {
-        if (!finitePose(pose)) {
-          record.ok = false;
-          record.reason = "diverged: non-finite pose at t = " + formatNsAsSeconds(pose.t_ns) + " s";
-          break;
-        }
-      }
     }
   } catch (const std::exception& e) {
     record.ok = false;

@@ -52,7 +52,10 @@ report::ComparisonRun scoreRun(const RunSpec& run, const RunRecord& record, cons
   out.condition = run.condition;
   out.estimator = run.estimator;
   out.seed = run.seed;
-  if (record.diagnostics.is_object()) out.resets = record.diagnostics.value("failures", std::size_t{0});
+  if (record.diagnostics.is_object()) {
+    out.resets = record.diagnostics.value("failures", std::size_t{0});
+    out.frames_textureless = record.diagnostics.value("frames_textureless", std::size_t{0});
+  }
   out.reset_reasons = resetReasons(record.diagnostics);
   if (!record.ok) {
     out.reason = record.reason;

@@ -7,6 +7,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ground_truth_lookup.h"
+#include "texture_check.h"
 #include "ssf/datasets/image_view.h"
 #include "ssf/degradations/degraded_sequence.h"
 #include "ssf/estimator/input_error.h"
@@ -49,11 +50,20 @@ PipelineResult runPipeline(const Sequence& sequence, const PipelineRequest& requ
   const std::vector<GroundTruthState>& gt = sequence.ground_truth;
   input.ground_truth_state = [&gt, td](TimestampNs t_cam) { return groundTruthStateAt(gt, t_cam + td); };
 
+  // Blank frames are counted on the way (a warning, not an error: the IMU still runs).
+  std::size_t textureless = 0;
+  input.load_image = [load = std::move(input.load_image), &textureless](const FrameSlot& slot) {
+    Image image = load(slot);
+    if (lacksTexture(image)) ++textureless;
+    return image;
+  };
+
   result.bundle = makeEstimator(request.estimator, sequence);
   RunnerOptions runner;
   runner.initialize_from_ground_truth = request.initialize_from_ground_truth;
   runner.progress = request.progress;
   result.run = runEstimator(*result.bundle.estimator, input, runner);
+  result.frames_textureless = textureless;
   return result;
 }
 
@@ -79,6 +89,7 @@ nlohmann::json runDiagnosticsJson(const PipelineRequest& request, const Diagnost
   j["imu_samples"] = d.imu_samples;
   j["frames"] = d.frames;
   j["frames_missing"] = d.frames_missing;
+  j["frames_textureless"] = result.frames_textureless;  // blank or constant images (texture_check.h)
   j["poses"] = result.run.trajectory.size();
   j["wall_time_s"] = result.run.wall_time_s;
   j["frames_per_second"] =

@@ -32,6 +32,7 @@ struct PipelineResult {
   RunResult run;
   EstimatorBundle bundle;           ///< kept for add_diagnostics / measurement_rows after the run
   std::vector<FrameLabel> labels;   ///< per clean cam0 frame; empty without degradation
+  std::size_t frames_textureless = 0;  ///< loaded frames with no usable texture (texture_check.h)
 };
 
 /// Runner input straight from the clean sequence's camera 0.

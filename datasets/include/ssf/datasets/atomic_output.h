@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
+#include <string>
 
 namespace ssf {
 
@@ -11,6 +12,13 @@ namespace ssf {
 /// Throws InputError naming the path when it cannot be written; on any exception
 /// the temporary is removed and `path` is left as it was.
 void writeFileAtomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
+
+/// Checks, before any work, that `path` can be created: its nearest existing ancestor
+/// is a writable folder. Throws InputError naming `path` and `option` (e.g. "--out").
+void requireCreatable(const std::filesystem::path& path, const std::string& option);
+
+/// requireCreatable, and `path` is not an existing folder (an output file's name).
+void requireWritableFile(const std::filesystem::path& path, const std::string& option);
 
 /// A folder built under a temporary sibling name and renamed to `final_path` by
 /// commit(). Destroyed without commit() (an exception), it removes the temporary.

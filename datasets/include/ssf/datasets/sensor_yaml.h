@@ -13,13 +13,15 @@
 //                            (= CameraCalibration::time_offset_ns). Absent means 0.
 // IMU keys: T_BS, rate_hz, gyroscope_noise_density [rad/s/sqrt(Hz)], gyroscope_random_walk
 //   [rad/s^2/sqrt(Hz)], accelerometer_noise_density [m/s^2/sqrt(Hz)], accelerometer_random_walk
-//   [m/s^3/sqrt(Hz)].
+//   [m/s^3/sqrt(Hz)]. Optional: accelerometer_range [m/s^2] and gyroscope_range [rad/s],
+//   the full-scale range per axis; readings beyond it are refused (imu_limits.h).
 //
 // Every parse error is an InputError naming the file, the 1-based YAML line and the key
 // (nested keys as "T_BS.data"). OpenCV's "%YAML:1.0" first line is accepted.
 #include <filesystem>
 #include <string>
 
+#include "ssf/datasets/imu_limits.h"
 #include "ssf/estimator/calibration.h"
 
 namespace ssf {
@@ -34,6 +36,11 @@ CameraCalibration parseCameraSensorYaml(const std::string& text, const std::stri
                                         const std::string& name = "cam0");
 ImuCalibration parseImuSensorYaml(const std::string& text, const std::string& file_label,
                                   const std::string& name = "imu0");
+
+/// The plausibility limits an IMU sensor.yaml states (accelerometer_range,
+/// gyroscope_range; positive numbers), the generous defaults for those it does not.
+ImuLimits readImuLimits(const std::filesystem::path& path);
+ImuLimits parseImuLimits(const std::string& text, const std::string& file_label);
 
 /// The sensor.yaml text; numbers are printed in their shortest exact form, so parsing the
 /// text gives back the same values (rotations to the last bit or two of re-orthonormalization).

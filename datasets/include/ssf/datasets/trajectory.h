@@ -52,7 +52,8 @@ Trajectory readTrajectory(const std::filesystem::path& path, TrajectoryFormat fo
                           const std::optional<std::filesystem::path>& kitti_times = std::nullopt);
 
 /// Writes atomically (temporary name, then rename). KITTI drops the times; pass
-/// `kitti_times_out` to write them beside.
+/// `kitti_times_out` to write them beside. A non-finite pose is an InputError
+/// naming the path and the pose's time, and nothing is written.
 void writeTrajectory(const Trajectory& trajectory, const std::filesystem::path& path, TrajectoryFormat format,
                      const std::optional<std::filesystem::path>& kitti_times_out = std::nullopt);
 

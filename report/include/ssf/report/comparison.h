@@ -67,6 +67,7 @@ struct ComparisonRun {
   double path_length_m = 0.0;  ///< [m] ground-truth path over the associated poses
   std::size_t resets = 0;      ///< estimator failure events it recovered from (re-initializations)
   std::string reset_reasons;   ///< what the estimator said when it reset (distinct, "; "-joined)
+  std::size_t frames_textureless = 0;  ///< frames with no usable texture it was fed (blank images: a warning)
   /// Degradation group ("clean", "occlusion", ...) -> (t MAE [m], r MAE [deg]).
   std::map<std::string, std::pair<double, double>> by_label;
   std::optional<RunFigureData> figures;
