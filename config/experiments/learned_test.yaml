@@ -2,9 +2,11 @@
 # baselines): the four network variants beside IMU dead reckoning and the MSCKF, on data
 # no training or validation sequence shares a world with. Keys: README.md here.
 #   ssf compare config/experiments/learned_test.yaml --out out/learned_test --jobs 2
-# Worlds: training uses simulator seeds 101-102 / 201-202 / 301-303, validation 111 / 211 /
-# 311, and the real-motion training renders seeds 500-509 / 601-611
-# (learned/train_shipped.sh); the default experiment uses 9001-9005, quick 7001-7002.
+# Worlds: training uses simulator seeds 1001-1060 / 2001-2060 / 3001-3040 (car / hand-held /
+# MAV), validation 111-112 / 211-212 / 311-312, and the real-motion renders seeds 500-509
+# (KITTI) / 601-611 (EuRoC) (learned/render_training_data.sh; the weights shipped before
+# 2026-12-19 used 101-102 / 201-202 / 301-303); the default experiment uses 9001-9005,
+# quick 7001-7002.
 # Seeds 41-52 below are used nowhere else. Real motions: the paper's test splits
 # (config/splits/kitti.yaml: drives 05 07 10; config/splits/euroc.yaml: V2_02), prefixes
 # only to keep the whole comparison within about 10 min on 2 cores.
@@ -46,6 +48,10 @@ estimators:
   - neural-hard
   - imu-dead-reckoning
   - msckf
+  - optimizer-classical
+  - hybrid-direct
+  - hybrid-soft
+  - hybrid-hard
 metrics:
   alignment: posyaw
   kitti_lengths: [10, 20, 40]

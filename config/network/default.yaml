@@ -42,10 +42,12 @@ training:
   weight_decay: 0.0
   grad_clip: 5.0
   kappa: 1.0                  # MSE(t) + kappa MSE(r), each in units of loss_scale
-  # sequence: residuals over the RMS step of the pair's sequence (a MAV's centimetre steps
-  # weigh as much as a car's metre steps); global: over the training set's target std.
-  loss_scale: sequence
-  step_scale_floor: 0.0       # no floor: every sequence at its own RMS step
+  # global: residuals over the training set's target std per camera-frame axis (so the
+  # MAV's lateral and vertical axes share the car's lateral and vertical scale); sequence:
+  # over the RMS step of the pair's own sequence, which trained less stably and gave a
+  # higher rotation error on validation (learned/models/README.md).
+  loss_scale: global
+  step_scale_floor: 0.0       # sequence only: floor as a fraction of the set's RMS step
   loss: mse                   # mse (+ nll_weight x NLL for the variance head) | nll
   nll_weight: 0.1
   seed: 1

@@ -30,7 +30,7 @@ TEST(LearnedConfig, ShippedConfigsParseAndRoundTrip) {
   const LearnedConfig shipped = loadLearnedConfig(kConfigDir / "default.yaml");
   EXPECT_EQ(shipped.network.regressor.bidirectional, false);
   EXPECT_EQ(shipped.network.frame, "camera");
-  EXPECT_EQ(shipped.training.loss_scale, "sequence");
+  EXPECT_EQ(shipped.training.loss_scale, "global");
   EXPECT_EQ(shipped.training.mirror_probability, 0.5);
   // A model file written before the key existed was trained in the body frame.
   EXPECT_EQ(parseLearnedConfig("network:\n  visual:\n    color: false\n", "old model").network.frame, "body");

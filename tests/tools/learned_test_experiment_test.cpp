@@ -28,10 +28,13 @@ TEST(LearnedTestExperiment, HeldOutWorldsSplitsAndEstimators) {
   const Experiment x = parseExperiment(text, "learned_test.yaml", dir, {"msckf", "imu-dead-reckoning"});
   EXPECT_EQ(x.name, "learned_test");
   ASSERT_EQ(x.datasets.size(), 7u);
-  // Seeds of learned/train_shipped.sh: simulated train / val, real-motion train / val renders.
-  std::set<std::uint64_t> training = {101, 102, 201, 202, 301, 302, 303, 111, 211, 311, 611};
+  // Seeds of learned/render_training_data.sh (simulated train / val, real-motion train /
+  // val renders) and of the recipe before it (101-303).
+  std::set<std::uint64_t> training = {101, 102, 201, 202, 301, 302, 303, 111, 112, 211, 212, 311, 312};
+  for (std::uint64_t s = 1; s <= 60; ++s) training.insert({1000 + s, 2000 + s});
+  for (std::uint64_t s = 1; s <= 40; ++s) training.insert(3000 + s);
   for (std::uint64_t s = 500; s <= 510; ++s) training.insert(s);
-  for (std::uint64_t s = 601; s <= 605; ++s) training.insert(s);
+  for (std::uint64_t s = 601; s <= 611; ++s) training.insert(s);
   std::set<std::uint64_t> seen;
   for (const DatasetSpec& d : x.datasets) {
     EXPECT_EQ(training.count(d.seed), 0u) << d.name << " uses training seed " << d.seed;
@@ -52,7 +55,8 @@ TEST(LearnedTestExperiment, HeldOutWorldsSplitsAndEstimators) {
   std::vector<std::string> names;
   for (const EstimatorSpec& e : x.estimators) names.push_back(e.request.name);
   EXPECT_EQ(names, (std::vector<std::string>{"neural-vo", "neural-direct", "neural-soft", "neural-hard",
-                                             "imu-dead-reckoning", "msckf"}));
+                                             "imu-dead-reckoning", "msckf", "optimizer-classical",
+                                             "hybrid-direct", "hybrid-soft", "hybrid-hard"}));
   EXPECT_NE(x.estimators[0].unavailable.find("not registered"), std::string::npos);
   EXPECT_TRUE(x.estimators[4].unavailable.empty());
 }
