@@ -62,44 +62,59 @@ pairs_of() {  # the "training on N frame pairs" line of a run's log
 }
 table="$curve/learning_curve.csv"
 {
-  echo "variant,config,pairs,epochs_run,best_epoch,val_t_m,val_r_deg,val_degraded_t_m,val_degraded_r_deg"
+  echo "variant,config,pairs,epochs_run,best_epoch,val_t_m,val_r_deg,val_degraded_t_m,val_degraded_r_deg,finished"
   for f in "$curve"/*.pt.curve.csv; do
     [ -e "$f" ] || continue
     base="$(basename "$f" .pt.curve.csv)"
     IFS=_ read -r variant _ config_name <<< "$base"
     pairs="$(pairs_of "$curve/logs/$base.log")"
-    [ -n "$pairs" ] && echo "$variant,$config_name,$pairs,$(best_row "$f" | tr ' ' ,)"
+    finished=no; [ -e "$curve/$base.done" ] && finished=yes
+    [ -n "$pairs" ] && echo "$variant,$config_name,$pairs,$(best_row "$f" | tr ' ' ,),$finished"
   done
   for variant in vo direct soft hard; do
     f="$work/$variant.pt.curve.csv"
     [ -e "$f" ] || continue
     pairs="$(pairs_of "$work/logs/train_$variant.log")"
-    [ -n "$pairs" ] && echo "$variant,default,$pairs,$(best_row "$f" | tr ' ' ,)"
+    finished=no; [ -e "$work/$variant.done" ] && finished=yes
+    [ -n "$pairs" ] && echo "$variant,default,$pairs,$(best_row "$f" | tr ' ' ,),$finished"
   done
 } > "$table.tmp"
 mv "$table.tmp" "$table"
 column -s, -t < "$table"
 
 command -v gnuplot > /dev/null || { echo "no gnuplot: table only" >&2; exit 0; }
+grep -q ',yes$' "$table" || { echo "no finished run yet: table only" >&2; exit 0; }
+# Finished runs only, one data block per (variant, config), sorted by pairs; a fixed style
+# per variant (vo dashed, the inertial variants solid), open points for another config.
 plot_data="$curve/learning_curve.dat"
-: > "$plot_data"
-for variant in vo direct soft hard; do
-  # One gnuplot data block per variant at the default size, sorted by pairs.
-  awk -F, -v v="$variant" 'NR > 1 && $1 == v && $2 == "default" { print $3, $6, $7 }' "$table" | sort -n > "$plot_data.$variant"
+clauses_t=() clauses_r=()
+color_of() { case "$1" in vo) echo "#E69F00" ;; direct) echo "#56B4E9" ;; soft) echo "#009E73" ;; *) echo "#CC79A7" ;; esac; }
+for series in $(awk -F, 'NR > 1 && $10 == "yes" { print $1 "_" $2 }' "$table" | sort -u); do
+  variant="${series%%_*}" config_name="${series#*_}"
+  awk -F, -v v="$variant" -v c="$config_name" 'NR > 1 && $1 == v && $2 == c && $10 == "yes" { print $3, $6, $7 }' "$table" \
+    | sort -n > "$plot_data.$series"
+  dash=1; [ "$variant" = vo ] && dash=2
+  point=7; title="$variant"
+  if [ "$config_name" != default ]; then point=6; title="$variant ($config_name)"; fi
+  style="w lp lw 2 pt $point ps 1.3 dt $dash lc rgb \"$(color_of "$variant")\" t \"$title\""
+  clauses_t+=("\"$plot_data.$series\" u 1:2 $style")
+  clauses_r+=("\"$plot_data.$series\" u 1:3 $style")
 done
-cat > "$curve/learning_curve.gp" <<EOF
-set terminal pngcairo size 1100,450 font ",11"
-set output "$curve/learning_curve.png.tmp"
-set multiplot layout 1,2 title "Validation error of the best epoch against distinct training pairs (default network)"
-set logscale x
-set grid
-set key top right
-set xlabel "distinct training pairs"
-set ylabel "per-frame translation error [m]"
-plot for [v in "vo direct soft hard"] "$plot_data.".v u 1:2 w lp lw 2 pt 7 ps 1.2 dt (v eq "vo" ? 2 : 1) t v
-set ylabel "per-frame rotation error [deg]"
-plot for [v in "vo direct soft hard"] "$plot_data.".v u 1:3 w lp lw 2 pt 7 ps 1.2 dt (v eq "vo" ? 2 : 1) t v
-unset multiplot
-EOF
-gnuplot "$curve/learning_curve.gp" && mv "$curve/learning_curve.png.tmp" "$curve/learning_curve.png"
+join_clauses() { local IFS=,; echo "$*"; }
+{
+  echo 'set terminal pngcairo size 1100,450 font ",11"'
+  echo "set output \"$curve/learning_curve.png.tmp\""
+  echo 'set multiplot layout 1,2 title "Validation error at the best epoch against distinct training pairs"'
+  echo 'set logscale x'
+  echo 'set grid'
+  echo 'set key top right'
+  echo 'set xlabel "distinct training pairs"'
+  echo 'set ylabel "per-frame translation error [m]"'
+  echo "plot $(join_clauses "${clauses_t[@]}")"
+  echo 'set ylabel "per-frame rotation error [deg]"'
+  echo "plot $(join_clauses "${clauses_r[@]}")"
+  echo 'unset multiplot'
+} > "$curve/learning_curve.gp"
+gnuplot "$curve/learning_curve.gp"
+mv "$curve/learning_curve.png.tmp" "$curve/learning_curve.png"
 echo "plot: $curve/learning_curve.png"
