@@ -12,14 +12,17 @@
 #
 # Usage: learned/evaluate_shipped.sh [BUILD_DIR] [WORK_DIR] [MODEL_DIR]
 #   MODEL_DIR  holds {vo,direct,soft,hard}.pt (default: learned/models)
-# Env: VARIANTS, JOBS (parallel runs, default 2), TAG (results name, default "models").
+# Env: VARIANTS, JOBS (parallel runs, default 2), TAG (results name, default "models"),
+#      SEQUENCES_LIST (a file of ASL folders, one per line, to score instead of the test
+#      data above, e.g. out/learned/data/val.list for a per-sequence validation breakdown),
+#      CONDITIONS (default "clean all"), SSF (the binary; default BUILD_DIR/tools/ssf).
 # Writes WORK_DIR/eval/<TAG>.tsv: variant, sequence, condition, t [m], r [deg].
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
 work="${2:-$here/out/learned}"
 models="${3:-$here/learned/models}"
-ssf="$build/tools/ssf"
+ssf="${SSF:-$build/tools/ssf}"
 shared="${SHARED_DATA:-${SSF_SHARED_DATA:-$here/../shared/data}}"
 kitti_frames="${KITTI_TEST_FRAMES:-500}"
 euroc_frames="${EUROC_TEST_FRAMES:-600}"
@@ -32,6 +35,9 @@ tcmalloc=/usr/lib/x86_64-linux-gnu/libtcmalloc_minimal.so.4
 if [ -e "$tcmalloc" ]; then export LD_PRELOAD="$tcmalloc"; fi
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 
+if [ -n "${SEQUENCES_LIST:-}" ]; then
+  mapfile -t sequences < "$SEQUENCES_LIST"
+else
 kitti05="$test_data/kitti_05_f$kitti_frames"
 v202="$test_data/euroc_V2_02_f$euroc_frames"
 [ -d "$kitti05" ] || "$ssf" simulate --trajectory "$shared/kitti_odometry_poses/05.txt" \
@@ -47,6 +53,7 @@ for job in "car 91 20" "handheld 92 20" "mav 93 10"; do
     --out "$test_data/$1_$2" 2> "$test_data/$1_$2.log"
 done
 sequences=("$kitti05" "$v202" "${sims[@]}")
+fi
 [ "${DATA_ONLY:-0}" = 1 ] && exit 0
 
 one() {  # variant sequence_dir condition -> prints one TSV row
@@ -67,7 +74,7 @@ one() {  # variant sequence_dir condition -> prints one TSV row
 running=0
 for variant in ${VARIANTS:-vo direct soft hard}; do
   for seq in "${sequences[@]}"; do
-    for condition in clean all; do
+    for condition in ${CONDITIONS:-clean all}; do
       one "$variant" "$seq" "$condition" &
       running=$((running + 1))
       if [ "$running" -ge "${JOBS:-2}" ]; then wait -n; running=$((running - 1)); fi
@@ -79,7 +86,7 @@ wait
   printf 'variant\tsequence\tcondition\tt_mae_m\tr_mae_deg\n'
   for variant in ${VARIANTS:-vo direct soft hard}; do
     for seq in "${sequences[@]}"; do
-      for condition in clean all; do cat "$runs/${variant}_$(basename "$seq")_${condition}.row"; done
+      for condition in ${CONDITIONS:-clean all}; do cat "$runs/${variant}_$(basename "$seq")_${condition}.row"; done
     done
   done
 } > "$work/eval/$tag.tsv"
