@@ -20,6 +20,8 @@ ssf_add_library(NAME estimator
     src/msckf_filter.cpp
     src/msckf_relative_pose_update.cpp
     src/msckf_estimator.cpp
+    src/zero_velocity_detector.cpp
+    src/zero_velocity_update.cpp
     src/relative_pose_measurement.cpp
     src/neural_odometry.cpp
 

@@ -27,3 +27,24 @@ msckf:
   #   max_rejected_share: 0.5        # 1: off
   #   min_gated: 50
   #   reinit_velocity_std_mps: 1.0   # added velocity std at the re-initialization
+  # Zero-velocity updates (estimator/include/ssf/estimator/zero_velocity_detector.h,
+  # ZeroVelocityOptions; the built-in defaults shown). A frame is still when the IMU
+  # since the previous frame is consistent with rest (chi-square test on gyro - bias and
+  # accel - bias - gravity, variances from imu_noise times imu_noise_multiplier plus the
+  # bias/attitude covariance) AND the median feature displacement from the last
+  # non-still frame is below max_disparity_px (the IMU alone cannot tell rest from
+  # constant velocity). A still frame gets v_W = 0 (and mean gyro = gyro bias) instead
+  # of a clone and a visual update; counted as the diagnostics' zero_velocity_frames.
+  # zero_velocity:
+  #   enabled: false
+  #   imu_noise_multiplier: 1.0      # vibration at rest above the sensor noise
+  #   chi2_confidence: 0.99
+  #   chi2_multiplier: 1.0           # 0: IMU vote off (image only)
+  #   min_imu_samples: 3
+  #   max_disparity_px: 1.0          # 0: image vote off (IMU only)
+  #   min_common_features: 10
+  #   max_speed_mps: 0.5             # never still above this estimated speed
+  #   update_gyro_bias: false
+  #   velocity_noise_multiplier: 1.0
+  #   only_at_start: false           # only until the first moving frame (config/estimators/msckf_zupt_start.yaml)
+  #   disparity_from_last_frame: false  # image vote against the previous frame, not the last moving one

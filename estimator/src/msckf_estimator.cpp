@@ -139,6 +139,7 @@ EstimatorDiagnostics MsckfEstimator::diagnostics() const {
   if (nis_dof_ > 0.0) d.counters["nis_per_dof"] = nis_used_ / nis_dof_;
   d.counters["imu_samples_dropped"] = static_cast<double>(filter_.droppedImuSamples());
   d.counters["failures"] = static_cast<double>(filter_.failures().size());
+  if (options_.filter.zero_velocity.enabled) d.counters["zero_velocity_frames"] = static_cast<double>(filter_.zeroVelocityFrames());
   d.counters["static_init_rejected_visually"] = static_cast<double>(static_init_rejected_visually_);
   if (frontend_calls_ > 0) d.timings_ms["frontend"] = frontend_ms_ / static_cast<double>(frontend_calls_);
   if (filter_calls_ > 0) d.timings_ms["filter"] = filter_ms_ / static_cast<double>(filter_calls_);

@@ -7,12 +7,15 @@
 
 #include "ssf/estimator/imu_propagation.h"
 #include "ssf/estimator/msckf_health.h"
+#include "ssf/estimator/so3.h"
 #include "ssf/estimator/triangulation.h"
+#include "ssf/estimator/zero_velocity_update.h"
 
 namespace ssf {
 
 MsckfFilter::MsckfFilter(MsckfOptions options)
-    : options_(std::move(options)), gate_(options_.chi2_confidence), consistency_(options_.consistency) {}
+    : options_(std::move(options)), gate_(options_.chi2_confidence), consistency_(options_.consistency),
+      zero_velocity_(options_.zero_velocity) {}
 
 void MsckfFilter::initialize(const ImuState& state) { initialize(state, options_.initial_std); }
 
@@ -25,6 +28,7 @@ void MsckfFilter::initialize(const ImuState& state, const MsckfInitialStd& initi
   last_good_ = state_;
   tracks_.clear();
   consistency_.reset();
+  zero_velocity_.reset();
   trimImuBuffer();
 }
 
@@ -84,6 +88,10 @@ MsckfFrameReport MsckfFilter::feedFrame(TimestampNs t_cam_ns, const FrameObserva
   // A td estimate that moved back by more than the frame spacing: clone at the state time.
   t_imu_ns = std::max(t_imu_ns, state_.imu.t_ns);
   if (!state_.clones.empty() && t_cam_ns <= state_.clones.back().t_cam_ns) return report;  // out of order
+  // The stillness test needs the interval's samples, which propagation drops.
+  const bool try_zupt = options_.zero_velocity.enabled && !image_missing;
+  const std::vector<ImuSample> interval_samples = try_zupt ? samplesUntil(t_imu_ns) : std::vector<ImuSample>{};
+  const double interval_s = nsToSeconds(t_imu_ns - state_.imu.t_ns);
   Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();
   if (!propagateTo(t_imu_ns, &omega_B)) return report;
   report.processed = true;
@@ -93,6 +101,16 @@ MsckfFrameReport MsckfFilter::feedFrame(TimestampNs t_cam_ns, const FrameObserva
     return report;
   }
   if (image_missing) {
+    last_good_ = state_;
+    return report;
+  }
+  if (try_zupt && zeroVelocityUpdateIfStill(interval_samples, interval_s, observations)) {
+    report.zero_velocity = true;
+    if (const auto reason = checkFilterHealth(state_, options_.divergence)) {
+      recover(t_cam_ns, t_imu_ns, "after zero-velocity update: " + *reason);
+      report.diverged = true;
+      return report;
+    }
     last_good_ = state_;
     return report;
   }
@@ -153,6 +171,30 @@ MsckfFrameReport MsckfFilter::feedFrame(TimestampNs t_cam_ns, const FrameObserva
   }
   if (!suspect) last_good_ = state_;
   return report;
+}
+
+std::vector<ImuSample> MsckfFilter::samplesUntil(TimestampNs t_imu_ns) const {
+  std::vector<ImuSample> out;
+  for (const ImuSample& s : imu_) {
+    if (s.t_ns > state_.imu.t_ns && s.t_ns <= t_imu_ns) out.push_back(s);
+  }
+  return out;
+}
+
+bool MsckfFilter::zeroVelocityUpdateIfStill(const std::vector<ImuSample>& samples, double interval_s,
+                                            const FrameObservations& observations) {
+  using I = ImuErrorIndex;
+  // Uncertainty the test adds to the white noise: biases, and the attitude as the
+  // error of gravity's direction in the body frame (roll/pitch, not yaw).
+  const Eigen::Matrix3d J = so3::hat(state_.imu.q_W_B.conjugate() * kGravityW) / kGravityW.norm();
+  const Eigen::Matrix3d P_theta = state_.P.block<3, 3>(I::kTheta, I::kTheta);
+  const Eigen::Vector3d var(state_.P.block<3, 3>(I::kGyroBias, I::kGyroBias).diagonal().maxCoeff(),
+                            state_.P.block<3, 3>(I::kAccelBias, I::kAccelBias).diagonal().maxCoeff(),
+                            (J * P_theta * J.transpose()).diagonal().maxCoeff());
+  if (!zero_velocity_.detect(samples, state_.imu, options_.imu_noise, var, observations, options_.focal_length_px)) return false;
+  if (!zeroVelocityUpdate(state_, samples, interval_s, options_.imu_noise, options_.zero_velocity)) return false;
+  ++zero_velocity_frames_;
+  return true;
 }
 
 void MsckfFilter::update(const std::vector<std::uint64_t>& ids, MsckfFrameReport* report) {
@@ -256,6 +298,7 @@ void MsckfFilter::recover(TimestampNs t_cam_ns, TimestampNs t_imu_ns, const std:
   last_good_ = state_;
   suspect_frames_ = 0;
   consistency_.reset();
+  zero_velocity_.reset();
 }
 
 }  // namespace ssf

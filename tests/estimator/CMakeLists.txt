@@ -132,3 +132,10 @@ ssf_add_gtest(NAME estimator_sliding_window_imu_hole_test
   SOURCES sliding_window_imu_hole_test.cpp
   LINK ssf::optimizer
   LABELS estimator integration)
+
+# Zero-velocity updates: the stillness votes, a still platform held at rest, and a
+# moving run on which the detector never fires.
+ssf_add_gtest(NAME estimator_msckf_zero_velocity_test
+  SOURCES msckf_zero_velocity_test.cpp
+  LINK ssf::estimator
+  LABELS estimator integration)

@@ -7,6 +7,7 @@
 //     triangulation: {max_depth_m: 60.0}
 //     relative_pose: {variance_scale: 1.0}   # msckf-learned only
 //     static_init: {window_s: 1.0}
+//     zero_velocity: {enabled: true}          # ZUPT at rest (zero_velocity_detector.h)
 //
 // Other top-level sections (other estimators' settings) are ignored. Unknown keys
 // inside `msckf` and bad values throw InputError naming file, line and key.

@@ -9,6 +9,8 @@
 //  2. missing image: no clone and no update (a clone without observations carries
 //     no information and would push informative clones out of the window);
 //  3. clone the pose, add the observations to their tracks;
+//  3a. zero_velocity.enabled and the frame still (zero_velocity_detector.h): a
+//     zero-velocity update instead of 3-4 (no clone: a still clone adds no parallax);
 //  4. update with tracks that ended (id absent in this frame) and, when the window
 //     is over-full, with tracks seen by the oldest clone; then marginalize it.
 // Features used in an update are removed, so no measurement is used twice.
@@ -52,6 +54,7 @@ struct MsckfFrameReport {
   double nis_used = 0.0;             ///< sum of the used features' normalized innovation squared r^T S^-1 r [-]
   int nis_dof = 0;                   ///< their degrees of freedom (rows after nullspace projection) [-]
   bool diverged = false;             ///< a failure was detected (and the filter re-initialized)
+  bool zero_velocity = false;        ///< declared still: zero-velocity update, no clone
 };
 
 class MsckfFilter {
@@ -79,6 +82,7 @@ class MsckfFilter {
   const MsckfOptions& options() const { return options_; }
   const std::vector<FailureEvent>& failures() const { return failures_; }
   std::size_t droppedImuSamples() const { return dropped_imu_samples_; }
+  std::size_t zeroVelocityFrames() const { return zero_velocity_frames_; }
   std::size_t activeTracks() const { return tracks_.size(); }
   /// True when the buffered IMU reaches the frame's IMU time t_cam + td (the frame can be processed).
   bool imuCovers(TimestampNs t_cam_ns) const {
@@ -90,6 +94,8 @@ class MsckfFilter {
   void update(const std::vector<std::uint64_t>& track_ids, MsckfFrameReport* report);
   void recover(TimestampNs t_cam_ns, TimestampNs t_imu_ns, const std::string& reason);
   void trimImuBuffer();
+  std::vector<ImuSample> samplesUntil(TimestampNs t_imu_ns) const;
+  bool zeroVelocityUpdateIfStill(const std::vector<ImuSample>& samples, double interval_s, const FrameObservations& observations);
 
   MsckfOptions options_;
   MsckfState state_;
@@ -102,6 +108,8 @@ class MsckfFilter {
   MsckfConsistencyMonitor consistency_;                 ///< slow-drift detection over a window of updates
   std::vector<FailureEvent> failures_;
   std::size_t dropped_imu_samples_ = 0;
+  ZeroVelocityDetector zero_velocity_;                  ///< stillness votes (IMU, image)
+  std::size_t zero_velocity_frames_ = 0;
   int suspect_frames_ = 0;                              ///< consecutive frames whose gate rejected most features
 };
 

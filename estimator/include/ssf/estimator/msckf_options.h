@@ -5,6 +5,7 @@
 #include "ssf/estimator/imu.h"
 #include "ssf/estimator/se3.h"
 #include "ssf/estimator/triangulation.h"
+#include "ssf/estimator/zero_velocity_detector.h"
 
 namespace ssf {
 
@@ -111,6 +112,9 @@ struct MsckfOptions {
   MsckfDivergenceOptions divergence;     ///< divergence detection and recovery
   MsckfConsistencyOptions consistency;   ///< slow-drift detection (innovation consistency)
   MsckfRelativePoseOptions relative_pose;  ///< used only when relative-pose measurements are fed (msckf-learned)
+  /// Zero-velocity updates at rest (zero_velocity_detector.h): a still frame gets
+  /// v_W = 0 (and a gyro-bias measurement) instead of a clone and a visual update.
+  ZeroVelocityOptions zero_velocity;
 
   double normalizedNoise() const { return pixel_noise_px / focal_length_px; }  ///< [normalized units]
 };
