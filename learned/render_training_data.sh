@@ -20,7 +20,9 @@
 #   (ssf simulate writes each atomically), so a stopped run resumes where it was.
 # Env: SSF (the ssf binary, default BUILD_DIR/tools/ssf), JOBS (parallel renders, default 2),
 #      SHARED_DATA (default $SSF_SHARED_DATA or ../shared/data beside the repository),
-#      SIM_WORLDS (worlds per simulated profile: car/handheld N, mav 2N/3; default 60).
+#      SIM_WORLDS (worlds per simulated profile: car/handheld N, mav 2N/3; default 60),
+#      RESOLUTION (default 128x64, the default network input; 256x128 for a network that
+#      takes that size: render into another DATA_DIR).
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
@@ -46,7 +48,7 @@ render() {
   out="$(folder_of "$1")"
   [ -d "$out" ] && return 0
   set -- $1
-  local args=(--seed "$3" --resolution 128x64 --out "$out")
+  local args=(--seed "$3" --resolution "${RESOLUTION:-128x64}" --out "$out")
   case "$1" in
     sim) "$ssf" simulate --profile "$2" --duration "$4" "${args[@]}" ;;
     kitti) "$ssf" simulate --trajectory "$shared/kitti_odometry_poses/$2.txt" \
