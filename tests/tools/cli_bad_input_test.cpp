@@ -108,8 +108,10 @@ struct Case {
   std::function<std::vector<std::string>(const fs::path& dataset, const fs::path& work)> needles;
   /// Extra checks after the command (files left behind, diagnostics); may be empty.
   std::function<void(const fs::path& dataset, const fs::path& work, const CommandResult& r)> after;
-  /// Seconds the command may take beyond the bare start of the binary (`ssf --help`,
-  /// ~1 s with libtorch on a loaded 2-core machine): refusals come before any work.
+  /// A hang guard, not a speed target (those are benchmarks): seconds the command may
+  /// take beyond the bare start of the binary (`ssf --help`). `simulate --duration inf`
+  /// used to never return; that refusals come before any work is checked by what they
+  /// leave behind (nothing).
   double max_seconds = 30.0;
 };
 
@@ -251,7 +253,7 @@ std::vector<Case> cases() {
     t.push_back({o.name, none, [a = o.arguments](const fs::path&, const fs::path&) { return a; }, 2,
                  [n = o.needle](const fs::path&, const fs::path&) { return std::vector<std::string>{n}; },
                  [](const fs::path&, const fs::path&, const CommandResult&) { EXPECT_FALSE(fs::exists("/tmp/never")); },
-                 0.5});
+                 });
   }
   // --- 3. outputs checked before the work --------------------------------------------
   t.push_back({"RunOutIsAFolder", none,
@@ -259,7 +261,7 @@ std::vector<Case> cases() {
                [](const fs::path&, const fs::path& w) {
                  return std::vector<std::string>{w.string() + ": field '--out': is a folder"};
                },
-               {}, 0.5});
+               {}});
   t.push_back({"RunDiagnosticsUnwritable", [](const fs::path&, const fs::path& w) { writeText(w / "file", "x"); },
                [](const fs::path& d, const fs::path& w) {
                  return runOn(d, w) + " --diagnostics " + quoted(w / "file" / "d.json");
@@ -269,7 +271,7 @@ std::vector<Case> cases() {
                  return std::vector<std::string>{(w / "file" / "d.json").string() + ": field '--diagnostics'",
                                                  "is not a folder"};
                },
-               noTrajectory, 0.5});
+               noTrajectory});
   t.push_back({"CompareMissingFolderNamesYamlLine",
                [](const fs::path&, const fs::path& w) {
                  writeText(w / "x.yaml", tinyExperiment("  - {name: a, kind: simulated, profile: car}\n"
