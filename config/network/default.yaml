@@ -32,12 +32,13 @@ training:
   sequence_length: 8          # frame pairs per subsequence
   stride: 8                   # frames between subsequence starts
   batch_size: 8
-  epochs: 8                   # budget: ~5 min per variant on 2 busy shared cores
+  epochs: 8                   # about 2 h per variant on one core over the 172k pairs
   patience: 3                 # early stopping
   learning_rate: 0.001        # Adam (from scratch, small model)
-  # constant | cosine (decays to learning_rate_final at the last step). Cosine over 12
-  # epochs fits the training set 3x better and overfits: learned/models/README.md.
-  lr_schedule: constant
+  # cosine: from learning_rate to learning_rate_final over the whole run. At a constant
+  # 1e-3 the 50k- and 172k-pair runs collapsed to "no motion" after 4,000-8,000 steps
+  # (learned/models/README.md); the old 13k-pair recipe never ran that many.
+  lr_schedule: cosine
   learning_rate_final: 0.00001
   weight_decay: 0.0
   grad_clip: 5.0
