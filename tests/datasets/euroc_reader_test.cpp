@@ -10,6 +10,7 @@
 #include "ssf/datasets/dataset.h"
 #include "ssf/datasets/euroc.h"
 #include "ssf/estimator/input_error.h"
+#include "expect_input_error.h"
 
 namespace fs = std::filesystem;
 
@@ -18,25 +19,8 @@ namespace {
 
 using test::EurocFixture;
 
-/// Runs `read` and returns the InputError it throws (fails the test when none).
-InputError captureInputError(const std::function<void()>& read) {
-  try {
-    read();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected ssf::InputError";
-  return InputError("", -1, "", "none thrown");
-}
-
-void expectError(const EurocFixture& fixture, const fs::path& file, std::int64_t line, const std::string& field,
-                 const std::string& problem_part) {
-  const InputError e = captureInputError([&] { readEurocAsl(fixture.root); });
-  EXPECT_EQ(fs::path(e.file()), file) << e.what();
-  EXPECT_EQ(e.line(), line) << e.what();
-  EXPECT_EQ(e.field(), field) << e.what();
-  EXPECT_NE(e.problem().find(problem_part), std::string::npos) << e.what();
-}
+using test::captureInputError;
+using test::expectReadError;
 
 TEST(EurocReader, ReadsAValidFolder) {
   EurocFixture fixture;
@@ -102,63 +86,63 @@ TEST(EurocReader, RejectsTruncatedImuRow) {
   EurocFixture fixture;
   fixture.imu_rows[2] = "1010000000,0.012,-0.022,0.032,9.79,0.12";
   fixture.write("euroc_imu_truncated");
-  expectError(fixture, fixture.imuCsv(), 4, "a_RS_S_z", "truncated");
+  expectReadError(fixture, fixture.imuCsv(), 4, "a_RS_S_z", "truncated");
 }
 
 TEST(EurocReader, RejectsImuRowWithExtraField) {
   EurocFixture fixture;
   fixture.imu_rows[0] += ",1.0";
   fixture.write("euroc_imu_extra");
-  expectError(fixture, fixture.imuCsv(), 2, "", "extra fields");
+  expectReadError(fixture, fixture.imuCsv(), 2, "", "extra fields");
 }
 
 TEST(EurocReader, RejectsMalformedImuNumber) {
   EurocFixture fixture;
   fixture.imu_rows[1] = "1005000000,0.011,-0.02x,0.031,9.8,0.11,-0.21";
   fixture.write("euroc_imu_malformed");
-  expectError(fixture, fixture.imuCsv(), 3, "w_RS_S_y", "not a number");
+  expectReadError(fixture, fixture.imuCsv(), 3, "w_RS_S_y", "not a number");
 }
 
 TEST(EurocReader, RejectsMalformedImuTimestamp) {
   EurocFixture fixture;
   fixture.imu_rows[3] = "1.015e9,0.013,-0.023,0.033,9.78,0.13,-0.23";
   fixture.write("euroc_imu_bad_time");
-  expectError(fixture, fixture.imuCsv(), 5, "timestamp", "not an integer");
+  expectReadError(fixture, fixture.imuCsv(), 5, "timestamp", "not an integer");
 }
 
 TEST(EurocReader, RejectsNanInImu) {
   EurocFixture fixture;
   fixture.imu_rows[4] = "1020000000,0.014,-0.024,0.034,nan,0.14,-0.24";
   fixture.write("euroc_imu_nan");
-  expectError(fixture, fixture.imuCsv(), 6, "a_RS_S_x", "not finite");
+  expectReadError(fixture, fixture.imuCsv(), 6, "a_RS_S_x", "not finite");
 }
 
 TEST(EurocReader, RejectsInfInImu) {
   EurocFixture fixture;
   fixture.imu_rows[0] = "1000000000,0.01,-0.02,inf,9.81,0.1,-0.2";
   fixture.write("euroc_imu_inf");
-  expectError(fixture, fixture.imuCsv(), 2, "w_RS_S_z", "not finite");
+  expectReadError(fixture, fixture.imuCsv(), 2, "w_RS_S_z", "not finite");
 }
 
 TEST(EurocReader, RejectsImuTimestampGoingBackwards) {
   EurocFixture fixture;
   fixture.imu_rows[2] = "1002000000,0.012,-0.022,0.032,9.79,0.12,-0.22";
   fixture.write("euroc_imu_backwards");
-  expectError(fixture, fixture.imuCsv(), 4, "timestamp", "backwards");
+  expectReadError(fixture, fixture.imuCsv(), 4, "timestamp", "backwards");
 }
 
 TEST(EurocReader, RejectsDuplicateImuTimestamp) {
   EurocFixture fixture;
   fixture.imu_rows[1] = "1000000000,0.011,-0.021,0.031,9.8,0.11,-0.21";
   fixture.write("euroc_imu_duplicate");
-  expectError(fixture, fixture.imuCsv(), 3, "timestamp", "duplicate timestamp 1000000000 after 1000000000 on line 2");
+  expectReadError(fixture, fixture.imuCsv(), 3, "timestamp", "duplicate timestamp 1000000000 after 1000000000 on line 2");
 }
 
 TEST(EurocReader, RejectsEmptyImuStream) {
   EurocFixture fixture;
   fixture.imu_rows.clear();
   fixture.write("euroc_imu_empty");
-  expectError(fixture, fixture.imuCsv(), 0, "", "no IMU samples");
+  expectReadError(fixture, fixture.imuCsv(), 0, "", "no IMU samples");
 }
 
 // --- missing folders and files -------------------------------------------------------
@@ -176,42 +160,42 @@ TEST(EurocReader, RejectsMissingImuFolder) {
   fixture.write("euroc_no_imu");
   fs::remove_all(fixture.mav0 / "imu0");
   fs::create_directories(fixture.mav0 / "other");  // mav0 still there, imu0 not
-  expectError(fixture, fixture.mav0 / "imu0", 0, "", "imu0/data.csv");
+  expectReadError(fixture, fixture.mav0 / "imu0", 0, "", "imu0/data.csv");
 }
 
 TEST(EurocReader, RejectsMissingImuCsv) {
   EurocFixture fixture;
   fixture.write("euroc_no_imu_csv");
   fs::remove(fixture.imuCsv());
-  expectError(fixture, fixture.imuCsv(), 0, "", "missing file");
+  expectReadError(fixture, fixture.imuCsv(), 0, "", "missing file");
 }
 
 TEST(EurocReader, RejectsMissingImuSensorYaml) {
   EurocFixture fixture;
   fixture.write("euroc_no_imu_yaml");
   fs::remove(fixture.mav0 / "imu0" / "sensor.yaml");
-  expectError(fixture, fixture.mav0 / "imu0" / "sensor.yaml", 0, "", "IMU calibration");
+  expectReadError(fixture, fixture.mav0 / "imu0" / "sensor.yaml", 0, "", "IMU calibration");
 }
 
 TEST(EurocReader, RejectsMissingCameraImageFolder) {
   EurocFixture fixture;
   fixture.write("euroc_no_cam_data");
   fs::remove_all(fixture.mav0 / "cam0" / "data");
-  expectError(fixture, fixture.mav0 / "cam0" / "data", 0, "", "cam0/data/");
+  expectReadError(fixture, fixture.mav0 / "cam0" / "data", 0, "", "cam0/data/");
 }
 
 TEST(EurocReader, RejectsMissingCameraSensorYaml) {
   EurocFixture fixture;
   fixture.write("euroc_no_cam_yaml");
   fs::remove(fixture.mav0 / "cam0" / "sensor.yaml");
-  expectError(fixture, fixture.mav0 / "cam0" / "sensor.yaml", 0, "", "camera calibration");
+  expectReadError(fixture, fixture.mav0 / "cam0" / "sensor.yaml", 0, "", "camera calibration");
 }
 
 TEST(EurocReader, RejectsMissingGroundTruthCsv) {
   EurocFixture fixture;
   fixture.write("euroc_no_gt_csv");
   fs::remove(fixture.groundTruthCsv());
-  expectError(fixture, fixture.groundTruthCsv(), 0, "", "17 columns");
+  expectReadError(fixture, fixture.groundTruthCsv(), 0, "", "17 columns");
 }
 
 TEST(EurocReader, PassesOnSensorYamlErrors) {
@@ -220,7 +204,7 @@ TEST(EurocReader, PassesOnSensorYamlErrors) {
   std::string text = test::kCameraSensorYaml;
   text.replace(text.find("rate_hz: 20"), 11, "rate_hz: fast");
   EurocFixture::writeFile(fixture.mav0 / "cam0" / "sensor.yaml", text);
-  expectError(fixture, fixture.mav0 / "cam0" / "sensor.yaml", 16, "rate_hz", "not a number");
+  expectReadError(fixture, fixture.mav0 / "cam0" / "sensor.yaml", 16, "rate_hz", "not a number");
 }
 
 // --- camera data.csv -----------------------------------------------------------------
@@ -229,14 +213,14 @@ TEST(EurocReader, RejectsImageListedButAbsent) {
   EurocFixture fixture;
   fixture.write("euroc_image_absent");
   fs::remove(fixture.mav0 / "cam0" / "data" / "1050000000.png");
-  expectError(fixture, fixture.cameraCsv(), 3, "filename", "listed but absent");
+  expectReadError(fixture, fixture.cameraCsv(), 3, "filename", "listed but absent");
 }
 
 TEST(EurocReader, RejectsAbsoluteImagePath) {
   EurocFixture fixture;
   fixture.camera_rows[1] = "1050000000,/etc/hostname";
   fixture.write("euroc_image_absolute");
-  expectError(fixture, fixture.cameraCsv(), 3, "filename", "must be relative to data/");
+  expectReadError(fixture, fixture.cameraCsv(), 3, "filename", "must be relative to data/");
 }
 
 // Found by fuzz_euroc: a name too long to stat threw std::filesystem_error.
@@ -244,21 +228,21 @@ TEST(EurocReader, RejectsImageNameTooLongToStat) {
   EurocFixture fixture;
   fixture.camera_rows[1] = "1050000000,sub/" + std::string(5000, 'h') + ".png";
   fixture.write("euroc_image_name_too_long");
-  expectError(fixture, fixture.cameraCsv(), 3, "filename", "listed but absent");
+  expectReadError(fixture, fixture.cameraCsv(), 3, "filename", "listed but absent");
 }
 
 TEST(EurocReader, RejectsCameraRowWithoutFilename) {
   EurocFixture fixture;
   fixture.camera_rows[2] = "1100000000";
   fixture.write("euroc_cam_truncated");
-  expectError(fixture, fixture.cameraCsv(), 4, "filename", "truncated");
+  expectReadError(fixture, fixture.cameraCsv(), 4, "filename", "truncated");
 }
 
 TEST(EurocReader, RejectsDuplicateCameraTimestamp) {
   EurocFixture fixture;
   fixture.camera_rows[2] = "1050000000,1100000000.png";
   fixture.write("euroc_cam_duplicate");
-  expectError(fixture, fixture.cameraCsv(), 4, "timestamp", "duplicate");
+  expectReadError(fixture, fixture.cameraCsv(), 4, "timestamp", "duplicate");
 }
 
 // --- ground truth data.csv -------------------------------------------------------------
@@ -267,35 +251,35 @@ TEST(EurocReader, RejectsGroundTruthWithWrongColumnCount) {
   EurocFixture fixture;
   fixture.gt_rows = {"1000000000,0.1,0.2,0.3,1,0,0,0,0.01,0.02"};
   fixture.write("euroc_gt_columns");
-  expectError(fixture, fixture.groundTruthCsv(), 2, "", "expected 17 fields");
+  expectReadError(fixture, fixture.groundTruthCsv(), 2, "", "expected 17 fields");
 }
 
 TEST(EurocReader, RejectsTruncatedGroundTruthRow) {
   EurocFixture fixture;
   fixture.gt_rows[1] = "1010000000,0.2,0.3,0.4,0.9998,0.02,0,0,0.01,0.02,0.03,-0.002,0.02,0.07,-0.01,0.06";
   fixture.write("euroc_gt_truncated");
-  expectError(fixture, fixture.groundTruthCsv(), 3, "b_a_RS_S_z", "truncated");
+  expectReadError(fixture, fixture.groundTruthCsv(), 3, "b_a_RS_S_z", "truncated");
 }
 
 TEST(EurocReader, RejectsNanInGroundTruth) {
   EurocFixture fixture;
   fixture.gt_rows[2] = "1020000000,0.3,0.4,0.5,0.9992,NaN,0,0,0.01,0.02,0.03,-0.002,0.02,0.07,-0.01,0.06,0.03";
   fixture.write("euroc_gt_nan");
-  expectError(fixture, fixture.groundTruthCsv(), 4, "q_RS_x", "not finite");
+  expectReadError(fixture, fixture.groundTruthCsv(), 4, "q_RS_x", "not finite");
 }
 
 TEST(EurocReader, RejectsGroundTruthTimestampGoingBackwards) {
   EurocFixture fixture;
   fixture.gt_rows[2] = "1005000000,0.3,0.4,0.5,0.9992,0.04,0,0,0.01,0.02,0.03,-0.002,0.02,0.07,-0.01,0.06,0.03";
   fixture.write("euroc_gt_backwards");
-  expectError(fixture, fixture.groundTruthCsv(), 4, "timestamp", "backwards");
+  expectReadError(fixture, fixture.groundTruthCsv(), 4, "timestamp", "backwards");
 }
 
 TEST(EurocReader, RejectsNonUnitGroundTruthQuaternion) {
   EurocFixture fixture;
   fixture.gt_rows[0] = "1000000000,0.1,0.2,0.3,0,0,0,0,0.01,0.02,0.03,-0.002,0.02,0.07,-0.01,0.06,0.03";
   fixture.write("euroc_gt_zero_quaternion");
-  expectError(fixture, fixture.groundTruthCsv(), 2, "q_RS_w", "norm");
+  expectReadError(fixture, fixture.groundTruthCsv(), 2, "q_RS_w", "norm");
 }
 
 // --- readDataset: the layout is recognised from the folder -------------------------------

@@ -17,6 +17,7 @@
 #include "ssf/datasets/sensor_yaml.h"
 #include "ssf/datasets/trajectory.h"
 #include "ssf/estimator/input_error.h"
+#include "expect_input_error.h"
 
 namespace fs = std::filesystem;
 
@@ -25,24 +26,8 @@ namespace {
 
 using test::EurocFixture;
 
-InputError captureInputError(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected ssf::InputError";
-  return InputError("", -1, "", "none thrown");
-}
-
-void expectReadError(const EurocFixture& fixture, const fs::path& file, std::int64_t line, const std::string& field,
-                     const std::string& problem_part) {
-  const InputError e = captureInputError([&] { readEurocAsl(fixture.root); });
-  EXPECT_EQ(fs::path(e.file()), file) << e.what();
-  EXPECT_EQ(e.line(), line) << e.what();
-  EXPECT_EQ(e.field(), field) << e.what();
-  EXPECT_NE(e.problem().find(problem_part), std::string::npos) << e.what();
-}
+using test::captureInputError;
+using test::expectReadError;
 
 // --- IMU readings ------------------------------------------------------------------
 

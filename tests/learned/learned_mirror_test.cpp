@@ -17,12 +17,7 @@
 namespace ssf::learned {
 namespace {
 
-SE3 randomPose(std::mt19937& rng, double angle, double distance) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  const Eigen::Vector3d r(n(rng), n(rng), n(rng));
-  const Eigen::Vector3d t(n(rng), n(rng), n(rng));
-  return SE3(so3::expQuat(angle * r.normalized()), distance * t);
-}
+using test::randomPose;
 
 SE3 poseOf(const std::array<float, 6>& target) {
   return SE3(so3::expQuat(Eigen::Vector3d(target[3], target[4], target[5])),

@@ -1,12 +1,24 @@
 #pragma once
 // Small configs and a tiny simulated sequence shared by the learned/ tests.
 #include <filesystem>
+#include <random>
 
+#include "ssf/estimator/se3.h"
+#include "ssf/estimator/so3.h"
 #include "ssf/learned/network_config.h"
 #include "ssf/simulator/simulation.h"
 #include "test_data.h"
 
 namespace ssf::learned::test {
+
+/// A pose turned by `angle` [rad] about a random axis and moved by `distance` times a
+/// standard normal vector [m].
+inline SE3 randomPose(std::mt19937& rng, double angle, double distance) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Eigen::Vector3d r(n(rng), n(rng), n(rng));
+  const Eigen::Vector3d t(n(rng), n(rng), n(rng));
+  return SE3(so3::expQuat(angle * r.normalized()), distance * t);
+}
 
 /// A network small enough that a forward + backward takes milliseconds.
 inline NetworkConfig tinyNetwork(FusionVariant variant) {

@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli_run.h"
 #include "estimator_names.h"
 #include "test_data.h"
 
@@ -28,29 +29,11 @@ namespace fs = std::filesystem;
 namespace ssf {
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr together
-  double seconds = 0.0;
-};
+using test::CommandResult;
+using test::quoted;
 
-std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
-
-/// The ssf binary with `arguments`, stopped after 60 s (a command that never returns fails).
-CommandResult runSsf(const std::string& arguments) {
-  const std::string command = "timeout 60 '" + std::string(SSF_CLI_PATH) + "' " + arguments + " 2>&1";
-  CommandResult result;
-  const auto start = std::chrono::steady_clock::now();
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
-}
+/// Stopped after 60 s: a command that never returns fails.
+CommandResult runSsf(const std::string& arguments) { return test::runSsf(arguments, true, 60); }
 
 std::string readText(const fs::path& path) {
   std::ifstream in(path);

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_run.h"
 #include "test_data.h"
 
 namespace fs = std::filesystem;
@@ -19,26 +20,9 @@ namespace fs = std::filesystem;
 namespace ssf {
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr together
-};
-
-/// Runs the ssf binary with `arguments` (already quoted where needed).
-CommandResult runSsf(const std::string& arguments, bool with_stderr = true) {
-  const std::string command = std::string("'") + SSF_CLI_PATH + "' " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  CommandResult result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+using test::CommandResult;
+using test::quoted;
+using test::runSsf;
 
 TEST(CliInspect, ReportsTheExcerptsStreams) {
   SSF_REQUIRE_SHARED_DATA("euroc/V1_01_easy_excerpt");
