@@ -34,6 +34,7 @@ add_subdirectory(evaluation)
 add_subdirectory(report)
 add_subdirectory(frontends)
 add_subdirectory(learned)
+add_subdirectory(pipeline)
 add_subdirectory(tools)
 
 if(SSF_BUILD_TESTS)

@@ -29,7 +29,7 @@ target_link_libraries(ssf_msckf_bench PRIVATE ssf::estimator benchmark::benchmar
 # 150 features and at 256x128, one thread; --monte-carlo=20 prints the pose NEES over
 # 20 rendered sequences.
 add_executable(ssf_msckf_rendered_bench msckf_rendered_bench.cpp)
-target_link_libraries(ssf_msckf_rendered_bench PRIVATE ssf::estimator ssf::frontends ssf::simulator benchmark::benchmark ssf_warnings)
+target_link_libraries(ssf_msckf_rendered_bench PRIVATE ssf::estimator ssf::frontends ssf::simulator ssf::pipeline benchmark::benchmark ssf_warnings)
 
 # Learned front end (only with SSF_WITH_TORCH): inference ms per frame at 1 and 2
 # threads for config/network/default.yaml and paper.yaml; training frame pairs per minute.

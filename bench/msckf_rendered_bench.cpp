@@ -53,6 +53,9 @@
 #include "ssf/frontends/klt_observation_source.h"
 #include "ssf/frontends/tracker_config.h"
 #include "ssf/frontends/tracker_factory.h"
+#include "ssf/estimator/msckf_config.h"
+#include "ssf/pipeline/ground_truth_state.h"
+#include "ssf/pipeline/sequence_input.h"
 #include "ssf/simulator/simulation.h"
 
 namespace {
@@ -62,31 +65,14 @@ using ssf::simulator::Simulation;
 
 /// MSCKF options matching the simulated sensors (as `ssf run` builds them).
 ssf::MsckfEstimatorOptions msckfOptions(const ssf::Sequence& sequence) {
-  const ssf::CameraCalibration& camera = sequence.cameras.front().calibration;
-  ssf::MsckfEstimatorOptions o;
-  o.filter.imu_noise = sequence.imu_calibration.noise;
-  o.filter.T_B_C = camera.T_B_C;
-  o.filter.time_offset_s = ssf::nsToSeconds(camera.time_offset_ns);
-  o.filter.focal_length_px = 0.5 * (camera.intrinsics.fx + camera.intrinsics.fy);
-  return o;
+  return ssf::msckfOptionsFor(ssf::rigCalibration(sequence));
 }
 
-/// Ground truth at t (IMU clock), interpolated; velocity and biases from the earlier sample.
+/// Ground truth at t (IMU clock), clamped to the ground truth's span.
 ssf::ImuState trueState(const ssf::Sequence& sequence, ssf::TimestampNs t_ns) {
   const auto& gt = sequence.ground_truth;
-  auto it = std::lower_bound(gt.begin(), gt.end(), t_ns, [](const ssf::GroundTruthState& s, ssf::TimestampNs t) { return s.t_ns < t; });
-  if (it == gt.end()) it = std::prev(gt.end());
-  const ssf::GroundTruthState& b = *it;
-  const ssf::GroundTruthState& a = it == gt.begin() ? b : *std::prev(it);
-  const double alpha = b.t_ns == a.t_ns ? 0.0 : static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
-  const ssf::SE3 T = ssf::SE3::interpolateDecoupled(a.T_W_B, b.T_W_B, std::clamp(alpha, 0.0, 1.0));
-  ssf::ImuState s;
+  ssf::ImuState s = *ssf::groundTruthStateAt(gt, std::clamp(t_ns, gt.front().t_ns, gt.back().t_ns));
   s.t_ns = t_ns;
-  s.q_W_B = T.rotation();
-  s.p_W_B = T.translation();
-  if (a.v_W && b.v_W) s.v_W = (1.0 - alpha) * *a.v_W + alpha * *b.v_W;
-  if (a.gyro_bias) s.gyro_bias = *a.gyro_bias;
-  if (a.accel_bias) s.accel_bias = *a.accel_bias;
   return s;
 }
 

@@ -24,8 +24,10 @@ ssf_add_library(NAME estimator
     src/zero_velocity_update.cpp
     src/relative_pose_measurement.cpp
     src/neural_odometry.cpp
+    src/msckf_config.cpp
 
-  LINK_PUBLIC Eigen3::Eigen)
+  LINK_PUBLIC Eigen3::Eigen
+  LINK_PRIVATE yaml-cpp)
 
 # ssf::optimizer — the sliding-window Ceres problem (IMU preintegration, learned and
 # visual residuals, marginalization). A separate target so the filter and its tests

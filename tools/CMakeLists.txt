@@ -10,9 +10,6 @@ add_executable(ssf
   ssf/command_evaluate.cpp
   ssf/command_run.cpp
   ssf/command_masks.cpp
-  ssf/estimator_factory.cpp
-  ssf/msckf_config.cpp
-  ssf/ground_truth_lookup.cpp
 )
 # ssf run / ssf compare: the shared run pipeline and the comparison (one concern per file).
 target_sources(ssf PRIVATE
@@ -39,7 +36,7 @@ target_link_libraries(ssf PRIVATE ssf::datasets CLI11::CLI11 nlohmann_json::nloh
 target_link_libraries(ssf PRIVATE ssf::evaluation ssf::report ssf::degradations)
 target_link_libraries(ssf PRIVATE ssf::simulator)
 target_link_libraries(ssf PRIVATE ssf::estimator ssf::frontends)
-target_link_libraries(ssf PRIVATE ssf::optimizer)
+target_link_libraries(ssf PRIVATE ssf::optimizer ssf::pipeline)
 # Where `ssf simulate` finds config/simulator/<profile>.yaml unless $SSF_CONFIG_DIR says otherwise.
 set_source_files_properties(ssf/command_simulate.cpp PROPERTIES
   COMPILE_DEFINITIONS SSF_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
@@ -52,7 +49,4 @@ if(SSF_WITH_TORCH)
   target_compile_definitions(ssf PRIVATE SSF_HAVE_TORCH)
   set_source_files_properties(ssf/command_train.cpp PROPERTIES
     COMPILE_DEFINITIONS SSF_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  # Where the neural-* estimators find the shipped weights unless --model says otherwise.
-  set_property(SOURCE ssf/estimator_factory.cpp APPEND PROPERTY
-    COMPILE_DEFINITIONS SSF_MODEL_DIR="${PROJECT_SOURCE_DIR}/learned/models")
 endif()

@@ -1,5 +1,5 @@
 # MSCKF with zero-velocity updates for a stationary start on a real, vibrating platform
-# (estimator/include/ssf/estimator/zero_velocity_detector.h). Keys: tools/ssf/msckf_config.h.
+# (estimator/include/ssf/estimator/zero_velocity_detector.h). Keys: estimator/include/ssf/estimator/msckf_config.h.
 # A MAV on the ground with its rotors running vibrates well above its IMU's white noise:
 # on the V1_01 excerpt at rest the IMU statistic is ~30x its chi-square(dof) threshold with
 # the sensor's noise densities, ~0.4x at imu_noise_multiplier 30. So loose an IMU vote

@@ -139,3 +139,9 @@ ssf_add_gtest(NAME estimator_msckf_zero_velocity_test
   SOURCES msckf_zero_velocity_test.cpp
   LINK ssf::estimator
   LABELS estimator integration)
+
+# The MSCKF's YAML section (estimator/include/ssf/estimator/msckf_config.h).
+ssf_add_gtest(NAME estimator_msckf_config_test
+  SOURCES msckf_config_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)

@@ -5,6 +5,7 @@ add_test(NAME package.find_package_consumer
     -DSSF_BUILD_DIR=${PROJECT_BINARY_DIR}
     -DSSF_CONSUMER_SOURCE=${PROJECT_SOURCE_DIR}/examples/find_package_consumer
     -DSSF_RUN_ESTIMATOR_SOURCE=${PROJECT_SOURCE_DIR}/examples/run_estimator
+    -DSSF_BY_NAME_SOURCE=${PROJECT_SOURCE_DIR}/examples/estimators_by_name
     -DSSF_WITH_TORCH=${SSF_WITH_TORCH}
     -DSSF_LEARNED_ODOMETRY_SOURCE=${PROJECT_SOURCE_DIR}/examples/learned_odometry
     -DSSF_SCRATCH=${PROJECT_BINARY_DIR}/test_tmp/package

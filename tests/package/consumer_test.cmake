@@ -50,10 +50,35 @@ if(SSF_RUN_ESTIMATOR_SOURCE)
     message(FATAL_ERROR "examples/run_estimator failed (${rc}): ${out}${err}")
   endif()
   string(REGEX MATCH "final position error ([0-9.e+-]+) m" _ "${out}")
-  # Measured 0.12 m after 4 s from the true start (192x96 images); 0.5 m would mean it diverged.
-  if(NOT CMAKE_MATCH_1 OR CMAKE_MATCH_1 GREATER 0.5)
+  # Measured 0.010 m after 4 s from the true start (192x96 images); 0.1 m would mean it diverged.
+  if(NOT CMAKE_MATCH_1 OR CMAKE_MATCH_1 GREATER 0.1)
     message(FATAL_ERROR "examples/run_estimator: final position error '${CMAKE_MATCH_1}' m, expected < 0.5 m")
   endif()
+endif()
+
+# examples/estimators_by_name: hybrid-soft, optimizer-classical and a YAML-configured msckf
+# built by name from the installed package (torch builds: hybrid-soft needs ssf::learned),
+# on the same MAV sequence from its ground-truth start.
+if(SSF_WITH_TORCH AND SSF_BY_NAME_SOURCE)
+  build_example(examples/estimators_by_name ${SSF_BY_NAME_SOURCE} ${SSF_SCRATCH}/build-by-name)
+  execute_process(COMMAND ${SSF_SCRATCH}/build-by-name/ssf_estimators_by_name ${sim} ${SSF_BY_NAME_SOURCE}/msckf.yaml
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message("${out}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "examples/estimators_by_name failed (${rc}): ${out}${err}")
+  endif()
+  # Each from the true start over 4 s (81 frames). Final errors measured 2026-12-20:
+  # hybrid-soft 0.56 m (the body-frame weights of 2026-12-13), optimizer-classical
+  # 0.094 m, msckf 0.0086 m; the limits are about 3x those.
+  foreach(check IN ITEMS "hybrid-soft:1.5" "optimizer-classical:0.3" "msckf:0.03")
+    string(REPLACE ":" ";" check "${check}")
+    list(GET check 0 name)
+    list(GET check 1 limit)
+    string(REGEX MATCH "${name}: 81 poses, 0 failures, final position error ([0-9.e+-]+) m" _ "${out}")
+    if(NOT CMAKE_MATCH_1 OR CMAKE_MATCH_1 GREATER ${limit})
+      message(FATAL_ERROR "examples/estimators_by_name: ${name} final error '${CMAKE_MATCH_1}' m, expected < ${limit} m")
+    endif()
+  endforeach()
 endif()
 
 # examples/learned_odometry: the shipped soft-fusion model, installed under

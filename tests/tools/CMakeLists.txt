@@ -60,7 +60,7 @@ set_tests_properties(tools_compare_screenshot PROPERTIES DEPENDS tools_compare_r
 ssf_add_gtest(NAME tools_compare_experiment_test
   SOURCES compare_experiment_test.cpp ${PROJECT_SOURCE_DIR}/tools/ssf/compare_experiment.cpp
           ${PROJECT_SOURCE_DIR}/tools/ssf/compare_hash.cpp ${PROJECT_SOURCE_DIR}/tools/ssf/compare_shard.cpp
-  LINK ssf::degradations ssf::evaluation ssf::datasets yaml-cpp
+  LINK ssf::degradations ssf::evaluation ssf::datasets ssf::pipeline yaml-cpp
   LABELS tools compare)
 target_include_directories(tools_compare_experiment_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/ssf)
 
@@ -68,6 +68,6 @@ target_include_directories(tools_compare_experiment_test PRIVATE ${PROJECT_SOURC
 ssf_add_gtest(NAME tools_learned_test_experiment_test
   SOURCES learned_test_experiment_test.cpp ${PROJECT_SOURCE_DIR}/tools/ssf/compare_experiment.cpp
           ${PROJECT_SOURCE_DIR}/tools/ssf/compare_hash.cpp
-  LINK ssf::degradations ssf::evaluation ssf::datasets yaml-cpp
+  LINK ssf::degradations ssf::evaluation ssf::datasets ssf::pipeline yaml-cpp
   LABELS tools compare)
 target_include_directories(tools_learned_test_experiment_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/ssf)

@@ -21,7 +21,6 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli_run.h"
-#include "estimator_names.h"
 #include "test_data.h"
 
 namespace fs = std::filesystem;
@@ -239,6 +238,14 @@ std::vector<Case> cases() {
                  });
   }
   // --- 3. outputs checked before the work --------------------------------------------
+  t.push_back({"MeasurementsFromAnEstimatorWithoutThem", none,
+               [](const fs::path& d, const fs::path& w) { return runOn(d, w) + " --measurements " + quoted(w / "m.csv"); },
+               2,
+               [](const fs::path&, const fs::path& w) {
+                 return std::vector<std::string>{(w / "m.csv").string() + ": field '--measurements'",
+                                                 "msckf has no learned front end"};
+               },
+               noTrajectory});
   t.push_back({"RunOutIsAFolder", none,
                [](const fs::path& d, const fs::path& w) { return kRunMsckf + quoted(d) + " --out " + quoted(w); }, 2,
                [](const fs::path&, const fs::path& w) {
@@ -342,23 +349,6 @@ TEST_P(BadInput, RefusedWithAClearMessage) {
   EXPECT_LT(r.seconds - startup_s_, c.max_seconds) << "start-up alone takes " << startup_s_ << " s\n" << r.output;
   if (c.after) c.after(dataset, scratch, r);
   if (!HasFailure()) fs::remove_all(work);
-}
-
-// A misspelt estimator name is told apart from an unbuilt one by everyEstimatorName():
-// every name this build registers must be in it.
-TEST(EstimatorNames, EveryRegisteredNameIsKnown) {
-  const CommandResult r = runSsf("run --help");
-  const std::size_t at = r.output.find("Estimator: ");
-  ASSERT_NE(at, std::string::npos) << r.output;
-  std::stringstream list(r.output.substr(at + 11, r.output.find('\n', at) - at - 11));
-  std::size_t names = 0;
-  for (std::string name; std::getline(list, name, ',');) {
-    name.erase(0, name.find_first_not_of(' '));
-    name.erase(name.find_last_not_of(" \t") + 1);
-    EXPECT_TRUE(cli::isEstimatorName(name)) << "'" << name << "' is registered but not in estimator_names.h";
-    ++names;
-  }
-  EXPECT_GE(names, 4u) << r.output;
 }
 
 INSTANTIATE_TEST_SUITE_P(Issue22, BadInput, ::testing::ValuesIn(cases()),

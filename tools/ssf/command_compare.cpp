@@ -39,7 +39,7 @@
 #include "compare_runs.h"
 #include "compare_scoring.h"
 #include "compare_shard.h"
-#include "estimator_factory.h"
+#include "ssf/pipeline/estimator_registry.h"
 #include "progress.h"
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/estimator/input_error.h"

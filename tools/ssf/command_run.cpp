@@ -19,7 +19,6 @@
 
 #include "cli_values.h"
 #include "commands.h"
-#include "estimator_factory.h"
 #include "run_pipeline.h"
 #include "progress.h"
 #include "ssf/datasets/atomic_output.h"
@@ -100,6 +99,8 @@ int runRun(const RunOptions& options) {
   request.estimator.estimator_config = options.estimator_config;
   request.estimator.device = options.device;
   request.estimator.replay_measurements = options.replay_measurements;
+  request.estimator.log = &std::cout;
+  request.measurements_output = options.measurements;
   request.degradation = degradation;
   request.initialize_from_ground_truth = from_ground_truth;
   if (from_ground_truth) std::cout << "NOTE: initialized from ground truth (benchmarking mode)\n";
@@ -107,7 +108,7 @@ int runRun(const RunOptions& options) {
   request.progress = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
   const PipelineResult pipeline = runPipeline(sequence, request);
   const RunResult& result = pipeline.run;
-  const EstimatorBundle& bundle = pipeline.bundle;
+  const BuiltEstimator& bundle = pipeline.bundle;
 
   writeTrajectory(result.trajectory, options.output, TrajectoryFormat::kTum);
   DiagnosticsSources sources;
@@ -119,9 +120,6 @@ int runRun(const RunOptions& options) {
   }
   if (!options.states.empty()) writeStateCsv(statesAsGroundTruthRows(result.states), options.states);
   if (!options.measurements.empty()) {
-    if (!bundle.measurement_rows) {
-      throw InputError(options.measurements, 0, "--measurements", options.estimator + " has no learned front end");
-    }
     writeFileAtomically(options.measurements, [&](std::ostream& out) {
       for (const std::string& row : bundle.measurement_rows()) out << row << "\n";
     });

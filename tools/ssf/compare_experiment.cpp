@@ -9,7 +9,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "estimator_names.h"
 #include "ssf/degradations/labels.h"
 #include "ssf/estimator/input_error.h"
 #include "ssf/evaluation/alignment.h"
@@ -292,7 +291,6 @@ std::vector<ConditionSpec> parseSweep(const Context& ctx, const YAML::Node& node
 EstimatorSpec parseEstimator(const Context& ctx, const YAML::Node& node, std::size_t index) {
   const std::string where = "estimators[" + std::to_string(index) + "]";
   EstimatorSpec e;
-  e.request.verbose = false;
   if (node.IsScalar()) {
     e.request.name = text(ctx, node, where);
   } else if (node.IsMap()) {
@@ -456,9 +454,9 @@ Experiment parseExperiment(const std::string& yaml_text, const std::string& sour
     if (!labels.insert(e.label).second) ctx.fail(estimators[i], "estimators[" + std::to_string(i) + "]", "duplicate estimator '" + e.label + "'");
     const bool known = std::find(registered.begin(), registered.end(), e.request.name) != registered.end();
     // A typo is an error whatever unregistered_estimators says; that policy is for builds that lack a name.
-    if (!known && !isEstimatorName(e.request.name)) {
+    if (!known && !isBuiltInEstimatorName(e.request.name)) {
       std::string list;
-      for (const std::string& n : everyEstimatorName()) list += (list.empty() ? "" : ", ") + n;
+      for (const std::string& n : everyBuiltInEstimatorName()) list += (list.empty() ? "" : ", ") + n;
       const YAML::Node at = estimators[i].IsMap() && estimators[i]["name"] ? estimators[i]["name"] : estimators[i];
       ctx.fail(at, "estimators[" + std::to_string(i) + "]", "unknown estimator '" + e.request.name + "' (known: " + list + ")");
     }

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "estimator_factory.h"
+#include "ssf/pipeline/estimator_registry.h"
 #include "ssf/degradations/degradation_config.h"
 #include "ssf/evaluation/evaluate.h"
 

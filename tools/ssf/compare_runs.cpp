@@ -138,7 +138,6 @@ RunRecord executeRun(const RunSpec& run, const Experiment& experiment, const Pre
   const Sequence& sequence = *dataset.sequence;
   PipelineRequest request;
   request.estimator = experiment.estimators[run.estimator].request;
-  request.estimator.verbose = false;
   request.degradation = run.degradation;
   request.initialize_from_ground_truth = experiment.initialize_from_ground_truth;
   request.progress = progress;

@@ -6,27 +6,14 @@
 
 #include <opencv2/core/mat.hpp>
 
-#include "ground_truth_lookup.h"
 #include "texture_check.h"
 #include "ssf/datasets/image_view.h"
 #include "ssf/degradations/degraded_sequence.h"
 #include "ssf/estimator/input_error.h"
+#include "ssf/pipeline/ground_truth_state.h"
+#include "ssf/pipeline/sequence_input.h"
 
 namespace ssf::cli {
-
-RunnerInput cleanRunnerInput(const Sequence& sequence) {
-  RunnerInput input;
-  input.imu = sequence.imu;
-  const CameraStream& camera = sequence.cameras.front();
-  for (std::size_t i = 0; i < camera.frames.size(); ++i) {
-    FrameSlot slot;
-    slot.t_ns = camera.frames[i].t_ns;
-    slot.index = i;
-    input.frames.push_back(slot);
-  }
-  input.load_image = [&camera](const FrameSlot& slot) { return imageFromMat(camera.loadImage(slot.index)); };
-  return input;
-}
 
 PipelineResult runPipeline(const Sequence& sequence, const PipelineRequest& request) {
   if (sequence.cameras.empty()) throw InputError(sequence.root, 0, "", "dataset has no camera");
@@ -43,7 +30,7 @@ PipelineResult runPipeline(const Sequence& sequence, const PipelineRequest& requ
     input = degraded->runnerInput(0);
     result.labels = degraded->labels();
   } else {
-    input = cleanRunnerInput(sequence);
+    input = runnerInput(sequence);
   }
   // Ground truth is on the IMU clock: t_imu = t_cam + td.
   const TimestampNs td = sequence.cameras.front().calibration.time_offset_ns;
@@ -58,7 +45,10 @@ PipelineResult runPipeline(const Sequence& sequence, const PipelineRequest& requ
     return image;
   };
 
-  result.bundle = makeEstimator(request.estimator, sequence);
+  result.bundle = makeEstimator(request.estimator, rigCalibration(sequence));
+  if (!request.measurements_output.empty() && !result.bundle.measurement_rows) {
+    throw InputError(request.measurements_output, 0, "--measurements", request.estimator.name + " has no learned front end");
+  }
   RunnerOptions runner;
   runner.initialize_from_ground_truth = request.initialize_from_ground_truth;
   runner.progress = request.progress;

@@ -2,8 +2,8 @@
 // The run pipeline `ssf run` and `ssf compare` share: a read dataset, optionally
 // degraded on the fly (no image copies), ground truth on the IMU clock for
 // ground-truth initialization, an estimator from the factory, the runner, and the
-// diagnostics JSON of the run. Nothing here prints except the estimator factory
-// when asked to (EstimatorRequest::verbose), so parallel callers stay quiet.
+// diagnostics JSON of the run. Nothing here prints except the estimator registry
+// when asked to (EstimatorRequest::log), so parallel callers stay quiet.
 #include <cstddef>
 #include <functional>
 #include <optional>
@@ -12,11 +12,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "estimator_factory.h"
 #include "ssf/datasets/sequence.h"
 #include "ssf/degradations/degradation_config.h"
 #include "ssf/degradations/labels.h"
 #include "ssf/estimator/runner.h"
+#include "ssf/pipeline/estimator_registry.h"
 
 namespace ssf::cli {
 
@@ -24,19 +24,19 @@ struct PipelineRequest {
   EstimatorRequest estimator;
   std::optional<DegradationConfig> degradation;  ///< nullopt = the clean sequence
   bool initialize_from_ground_truth = false;     ///< benchmarking shortcut (flagged in diagnostics)
+  /// `ssf run --measurements FILE`: refused before the run when the estimator has no
+  /// learned measurements to record; empty = not asked for.
+  std::string measurements_output;
   /// Called after each frame (done, total); may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
 };
 
 struct PipelineResult {
   RunResult run;
-  EstimatorBundle bundle;           ///< kept for add_diagnostics / measurement_rows after the run
+  BuiltEstimator bundle;            ///< kept for add_diagnostics / measurement_rows after the run
   std::vector<FrameLabel> labels;   ///< per clean cam0 frame; empty without degradation
   std::size_t frames_textureless = 0;  ///< loaded frames with no usable texture (texture_check.h)
 };
-
-/// Runner input straight from the clean sequence's camera 0.
-RunnerInput cleanRunnerInput(const Sequence& sequence);
 
 /// Checks the sequence (camera, IMU, ground truth when asked for), degrades it when
 /// requested, builds the estimator and runs it. Throws InputError for bad input and

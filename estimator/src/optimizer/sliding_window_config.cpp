@@ -218,6 +218,15 @@ SlidingWindowOptions parseSlidingWindowOptions(const std::string& yaml_text, con
   return options;
 }
 
+SlidingWindowOptions slidingWindowOptionsFor(const RigCalibration& rig) {
+  SlidingWindowOptions options;
+  options.imu_noise = rig.imu.noise;
+  options.T_B_C = rig.camera.T_B_C;
+  options.time_offset_s = nsToSeconds(rig.camera.time_offset_ns);
+  options.visual.focal_length_px = 0.5 * (rig.camera.intrinsics.fx + rig.camera.intrinsics.fy);
+  return options;
+}
+
 SlidingWindowOptions loadSlidingWindowOptions(const std::filesystem::path& path, SlidingWindowOptions defaults) {
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), 0, "", "cannot open file");

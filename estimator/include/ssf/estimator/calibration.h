@@ -23,4 +23,10 @@ struct ImuCalibration {
   SE3 T_B_I;                    ///< IMU sensor -> body; identity when B is the IMU (EuRoC)
 };
 
+/// What an estimator needs to know about the sensors: the camera it tracks and the IMU.
+struct RigCalibration {
+  CameraCalibration camera;
+  ImuCalibration imu;
+};
+
 }  // namespace ssf

@@ -8,9 +8,13 @@
 #include <filesystem>
 #include <string>
 
+#include "ssf/estimator/calibration.h"
 #include "ssf/estimator/optimizer/sliding_window_options.h"
 
 namespace ssf::optimizer {
+
+/// Built-in settings with the sensor values of `rig` (noise, extrinsic, time offset, focal length).
+SlidingWindowOptions slidingWindowOptionsFor(const RigCalibration& rig);
 
 /// Reads `path` over `defaults` (the mode and sensors the caller chose stay unless the file sets them).
 SlidingWindowOptions loadSlidingWindowOptions(const std::filesystem::path& path, SlidingWindowOptions defaults = {});

@@ -10,10 +10,10 @@
 #include "ssf/datasets/sequence.h"
 #include "ssf/estimator/imu_state.h"
 
-namespace ssf::cli {
+namespace ssf {
 
 /// nullopt when `t_ns` lies outside [first, last] ground-truth time or the ground
 /// truth is empty. The returned state has t_ns = `t_ns`.
 std::optional<ImuState> groundTruthStateAt(const std::vector<GroundTruthState>& ground_truth, TimestampNs t_ns);
 
-}  // namespace ssf::cli
+}  // namespace ssf

@@ -1,9 +1,9 @@
-#include "ground_truth_lookup.h"
+#include "ssf/pipeline/ground_truth_state.h"
 
 #include <algorithm>
 #include <cstddef>
 
-namespace ssf::cli {
+namespace ssf {
 namespace {
 
 Eigen::Vector3d lerp(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double alpha) { return a + alpha * (b - a); }
@@ -46,4 +46,4 @@ std::optional<ImuState> groundTruthStateAt(const std::vector<GroundTruthState>& 
   return state;
 }
 
-}  // namespace ssf::cli
+}  // namespace ssf

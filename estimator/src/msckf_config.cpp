@@ -1,5 +1,5 @@
 // The one place the MSCKF's YAML settings are parsed and printed.
-#include "msckf_config.h"
+#include "ssf/estimator/msckf_config.h"
 
 #include <sstream>
 #include <vector>
@@ -8,7 +8,7 @@
 
 #include "ssf/estimator/input_error.h"
 
-namespace ssf::cli {
+namespace ssf {
 namespace {
 
 // One setting bound to an instance; parser and printer walk the same list.
@@ -100,6 +100,15 @@ void setField(const std::string& path, const Field& field, const YAML::Node& val
 
 }  // namespace
 
+MsckfEstimatorOptions msckfOptionsFor(const RigCalibration& rig) {
+  MsckfEstimatorOptions msckf;
+  msckf.filter.imu_noise = rig.imu.noise;
+  msckf.filter.T_B_C = rig.camera.T_B_C;
+  msckf.filter.time_offset_s = nsToSeconds(rig.camera.time_offset_ns);
+  msckf.filter.focal_length_px = 0.5 * (rig.camera.intrinsics.fx + rig.camera.intrinsics.fy);
+  return msckf;
+}
+
 void applyMsckfConfig(const std::string& path, MsckfEstimatorOptions& options) {
   YAML::Node root;
   try {
@@ -157,4 +166,4 @@ std::string msckfConfigYaml(const MsckfEstimatorOptions& options) {
   return out.str();
 }
 
-}  // namespace ssf::cli
+}  // namespace ssf

@@ -11,11 +11,17 @@
 //
 // Other top-level sections (other estimators' settings) are ignored. Unknown keys
 // inside `msckf` and bad values throw InputError naming file, line and key.
+// Sensor values (noise, extrinsic, time offset, focal length) come from the rig's
+// calibration, never from this file.
 #include <string>
 
+#include "ssf/estimator/calibration.h"
 #include "ssf/estimator/msckf_estimator.h"
 
-namespace ssf::cli {
+namespace ssf {
+
+/// Built-in settings with the sensor values of `rig`.
+MsckfEstimatorOptions msckfOptionsFor(const RigCalibration& rig);
 
 /// Applies the file's `msckf` section to `options` (which carries the sensor values).
 void applyMsckfConfig(const std::string& path, MsckfEstimatorOptions& options);
@@ -23,4 +29,4 @@ void applyMsckfConfig(const std::string& path, MsckfEstimatorOptions& options);
 /// The tunable settings as YAML in the form applyMsckfConfig reads, for printing.
 std::string msckfConfigYaml(const MsckfEstimatorOptions& options);
 
-}  // namespace ssf::cli
+}  // namespace ssf
