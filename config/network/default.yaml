@@ -34,7 +34,7 @@ training:
   batch_size: 8
   epochs: 8                   # about 2 h per variant on one core over the 172k pairs
   patience: 3                 # early stopping
-  learning_rate: 0.001        # Adam (from scratch, small model)
+  learning_rate: 0.0003       # Adam peak (1e-3 diverged after 3-8k steps on the full data; learned/README.md)
   # cosine: from learning_rate to learning_rate_final over the whole run. At a constant
   # 1e-3 the 50k- and 172k-pair runs collapsed to "no motion" after 4,000-8,000 steps
   # (learned/models/README.md); the old 13k-pair recipe never ran that many.
