@@ -46,6 +46,15 @@ ssf_add_library(NAME optimizer
     src/optimizer/robust_loss.cpp
     src/optimizer/learned_residual_weighting.cpp
     src/optimizer/sliding_window_estimator.cpp
+    src/optimizer/sliding_window_state.cpp
+    src/optimizer/sliding_window_prediction.cpp
+    src/optimizer/sliding_window_learned_gate.cpp
+    src/optimizer/sliding_window_problem.cpp
+    src/optimizer/sliding_window_tracks.cpp
+    src/optimizer/sliding_window_gating.cpp
+    src/optimizer/sliding_window_health.cpp
+    src/optimizer/sliding_window_marginalization.cpp
+    src/optimizer/sliding_window_diagnostics.cpp
     src/optimizer/sliding_window_config.cpp
     src/optimizer/replayed_relative_pose_source.cpp
     src/optimizer/learned_rotation_consistency.cpp

@@ -72,6 +72,13 @@ class LearnedRotationConsistency;
 class LearnedTranslationWhiteness;
 class MarginalizationPrior;
 class PoseManifold;
+class ProblemBuilder;
+class TrackReprojection;
+// The window's private parts (estimator/src/optimizer/sliding_window_*.h).
+struct WindowFrame;
+struct WindowResidual;
+struct WindowResiduals;
+struct WindowTrack;
 
 class SlidingWindowEstimator final : public Estimator {
  public:
@@ -96,8 +103,6 @@ class SlidingWindowEstimator final : public Estimator {
   const std::vector<RelativePoseMeasurement>& learnedMeasurements() const { return learned_log_; }
 
  private:
-  struct WindowFrame;
-  struct Track;
   struct PendingFrame {
     TimestampNs t_cam_ns = 0;
     std::size_t index = 0;
@@ -105,17 +110,35 @@ class SlidingWindowEstimator final : public Estimator {
     FrameObservations observations;
     std::optional<RelativePoseMeasurement> learned;
   };
-  /// One residual of the last solve, kept (with its cost) for the marginalization.
-  struct Residual {
-    const ceres::CostFunction* cost = nullptr;
-    const ceres::LossFunction* loss = nullptr;
-    std::vector<double*> blocks;
-    std::uint64_t track_id = 0;   ///< reprojection residuals: the track; else 0
-    bool visual = false;
+  struct SolveResult {
+    double final_cost = 0.0;
+    int residual_dims = 0;
+    std::size_t features = 0;   ///< tracks in the problem
   };
 
+  // Frame flow and window start (sliding_window_estimator.cpp).
   bool usesLearned() const;
   bool usesVisual() const;
+  void processPending();
+  void processFrame(const PendingFrame& frame);
+  void startFromInitialState(const PendingFrame& frame, TimestampNs t_imu_ns);
+  /// A window frame for `frame` at IMU time t_imu_ns, with the next id.
+  std::unique_ptr<WindowFrame> newFrame(const PendingFrame& frame, TimestampNs t_imu_ns);
+  /// Solves the window with the newest frame in it, then accepts it or recovers.
+  void optimizeWindow(const PendingFrame& frame);
+  void startWindow(const ImuState& state, const PendingFrame& frame, double std_inflation, bool static_start);
+  /// The gauge prior on `first` (makeGaugePrior), with its learned-bias prior.
+  void fixGauge(WindowFrame& first, double std_inflation, bool static_start);
+  void recordPose(const PendingFrame& frame);
+
+  // IMU buffer and prediction (sliding_window_prediction.cpp).
+  bool imuCovers(TimestampNs t_imu_ns) const;
+  void trimImuBuffer();
+  /// Preintegrates prev -> next, marks an IMU hole and predicts next's state; the failure
+  /// when the buffer cannot cover the interval.
+  std::optional<std::string> predict(const WindowFrame& prev, WindowFrame& next);
+
+  // The learned measurement: weighting, bias state and gate (sliding_window_learned_gate.cpp).
   /// The learned translation-bias state is on (hybrid / full with translation_bias_correlation_frames > 0).
   bool usesLearnedBias() const;
   /// The stationary std of a frame's learned translation bias (its network σ, else the configured one).
@@ -125,43 +148,80 @@ class SlidingWindowEstimator final : public Estimator {
   /// α per axis for a new frame: from the whiteness check when it has enough pairs, else
   /// translation_bias_fraction.
   Eigen::Vector3d learnedBiasAlpha() const;
-  bool imuCovers(TimestampNs t_imu_ns) const;
-  void processPending();
-  void processFrame(const PendingFrame& frame);
-  void startWindow(const ImuState& state, const PendingFrame& frame, double std_inflation, bool static_start);
-  void addObservations(const WindowFrame& frame, const FrameObservations& observations);
-  struct SolveResult {
-    double final_cost = 0.0;
-    int residual_dims = 0;
-    std::size_t features = 0;   ///< tracks in the problem
-  };
-  /// Builds the problem over the window and solves it; throws on a solver failure.
-  SolveResult solve(std::vector<Residual>& residuals, std::vector<std::unique_ptr<ceres::CostFunction>>& owned_costs);
-  /// Chi-square gating of tracks and frames after a solve; returns whether anything was removed.
-  bool gateVisual();
-  /// Down-weights IMU factors far above the window median χ² (imu_gate_ratio); whether any was.
-  bool gateImu();
-  std::optional<std::string> checkState() const;
-  std::optional<std::string> checkSolve(const SolveResult& result, std::size_t observed_features);
-  void rejectOutlierTracks();
-  void marginalizeOldest(const std::vector<Residual>& residuals);
-  void dropOldestFrame(bool features_marginalized);
-  /// Reports `reason` and restarts the window at the last good state (its velocity replaced
-  /// by velocity_W when given), extrapolated to `frame`.
-  void recoverFromFailure(const PendingFrame& frame, const std::string& reason,
-                          const std::optional<Eigen::Vector3d>& velocity_W = std::nullopt);
-  void trimImuBuffer();
-  ImuState frameState(const WindowFrame& frame) const;
-  bool triangulateTrack(Track& track);
+  /// The measurement belongs to the pair (prev, this frame) and is finite.
+  static bool learnedMeasuresPair(const std::optional<RelativePoseMeasurement>& learned, const WindowFrame& prev);
+  /// Carries b from prev to next (φ b) with its std and α; feeds the whiteness check.
+  void propagateLearnedBias(WindowFrame& prev, WindowFrame& next, const std::optional<RelativePoseMeasurement>& learned,
+                            bool learned_valid);
+  /// Feeds the whiteness check with the network-vs-IMU translation error of a usable pair.
+  void recordTranslationError(const WindowFrame& prev, const WindowFrame& next, const RelativePoseMeasurement* usable);
+  /// Gives next its learned measurement: rotation floor from the gyro check, then the outlier gate.
+  void attachLearned(const WindowFrame& prev, WindowFrame& next, const RelativePoseMeasurement& measurement);
+  void gateLearnedOutlier(const WindowFrame& prev, WindowFrame& next);
+  /// Most recent learned measurements failed the outlier test: the reason, else nullopt.
+  std::optional<std::string> learnedDivergence();
+  /// Restarts after a learned divergence with the velocity of the newest learned translation.
+  void recoverFromDivergence(const PendingFrame& frame, const WindowFrame& prev, const std::string& reason);
   /// The variance a window frame's learned factor is whitened with (weighting + rotation floor).
   Vector6d learnedVariance(const WindowFrame& frame) const;
+  /// Counts how the gyro check and floor changed a learned factor's rotation variance.
+  void recordRotationWeighting(const WindowFrame& frame, const Vector6d& variance);
   /// The pair's IMU window is complete and trusted: gyro_measured_rotation_variance applies.
   bool gyroMeasured(const WindowFrame& frame) const;
   /// The IMU measured the frame pair: neither a bridged hole nor a gated window.
   static bool imuMeasured(const WindowFrame& frame);
   /// Whether `frame`'s learned measurement passes the outlier test at its IMU prediction from `prev`.
   bool learnedConsistentWithImu(const WindowFrame& prev, const WindowFrame& frame) const;
-  void recordPose(const PendingFrame& frame);
+
+  // Problem build and solve (sliding_window_problem.cpp).
+  /// Builds the problem over the window and solves it; throws on a solver failure.
+  SolveResult solve(WindowResiduals& residuals);
+  void addStateBlocks(ProblemBuilder& builder);
+  /// The gauge / marginalization prior and the first frame's learned-bias prior.
+  void addPriors(ProblemBuilder& builder);
+  /// IMU, learned and bias-link factors between two consecutive window frames.
+  void addPairFactors(ProblemBuilder& builder, WindowFrame& prev, WindowFrame& frame);
+  void addLearnedFactor(ProblemBuilder& builder, WindowFrame& prev, WindowFrame& frame);
+
+  // Visual tracks (sliding_window_tracks.cpp).
+  void addObservations(const WindowFrame& frame, const FrameObservations& observations);
+  TrackReprojection trackReprojection() const;
+  bool triangulateTrack(WindowTrack& track);
+  /// Tracks long enough for the problem, longest first.
+  std::vector<std::uint64_t> trackCandidates() const;
+  /// Adds the candidates' reprojection factors up to the budget; returns the tracks added.
+  std::size_t addVisualFactors(ProblemBuilder& builder);
+  void rejectOutlierTracks();
+
+  // Gating after a first solve (sliding_window_gating.cpp).
+  /// Solves, gates and re-solves once when gating removed anything; the health failure, if any.
+  std::optional<std::string> solveGated(std::size_t observed_features, WindowResiduals& residuals);
+  bool gateAfterSolve(const SolveResult& result);
+  /// Chi-square gating of tracks and frames after a solve; returns whether anything was removed.
+  bool gateVisual();
+  /// Down-weights IMU factors far above the window median χ² (imu_gate_ratio); whether any was.
+  bool gateImu();
+
+  // Health and recovery (sliding_window_health.cpp).
+  std::optional<std::string> checkState() const;
+  std::optional<std::string> checkSolve(const SolveResult& result, std::size_t observed_features);
+  /// A run of frames whose features the state does not explain: the reason, else nullopt.
+  std::optional<std::string> visualStarvation(const SolveResult& result, std::size_t observed_features);
+  /// Reports `reason` and restarts the window at the last good state (its velocity replaced
+  /// by velocity_W when given), extrapolated to `frame`.
+  void recoverFromFailure(const PendingFrame& frame, const std::string& reason,
+                          const std::optional<Eigen::Vector3d>& velocity_W = std::nullopt);
+
+  // Marginalization (sliding_window_marginalization.cpp).
+  void marginalizeOldest(const std::vector<WindowResidual>& residuals);
+  /// The prior left by eliminating the oldest frame's blocks (and, with_features, the tracks
+  /// anchored there, returned in marginalized_tracks); null when that failed.
+  std::unique_ptr<MarginalizationPrior> marginalizedPrior(const std::vector<WindowResidual>& residuals,
+                                                          bool with_features,
+                                                          std::unordered_set<std::uint64_t>& marginalized_tracks);
+  void dropOldestFrame(bool features_marginalized);
+  /// Moves a track's anchor from `oldest` to its next observation, keeping the point.
+  void reanchorTrack(WindowTrack& track, const WindowFrame& oldest) const;
 
   SlidingWindowOptions options_;
   double imu_gate_chi2_ = 0.0;   ///< χ²(15) quantile at options_.imu_gate_confidence (0: none)
@@ -176,7 +236,7 @@ class SlidingWindowEstimator final : public Estimator {
   std::deque<PendingFrame> pending_;
   std::deque<std::unique_ptr<WindowFrame>> window_;   ///< stable block addresses
   std::uint64_t next_frame_id_ = 1;
-  std::unordered_map<std::uint64_t, Track> tracks_;
+  std::unordered_map<std::uint64_t, WindowTrack> tracks_;
   std::unordered_set<std::uint64_t> outlier_ids_;
   std::unique_ptr<MarginalizationPrior> prior_;
   std::optional<ImuState> last_good_;
