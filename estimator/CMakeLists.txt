@@ -9,6 +9,7 @@ ssf_add_library(NAME estimator
     src/imu_state.cpp
     src/imu_propagation.cpp
     src/static_initializer.cpp
+    src/dynamic_initializer.cpp
     src/dead_reckoning.cpp
     src/runner.cpp
     src/triangulation.cpp

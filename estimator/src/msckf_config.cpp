@@ -18,14 +18,17 @@ struct Field {
   double* real = nullptr;
   bool* flag = nullptr;
   double min = 0.0;  ///< inclusive lower bound of numbers
+  InitializationMode* mode = nullptr;
 };
 
 std::vector<Field> fields(MsckfEstimatorOptions& o) {
   MsckfOptions& f = o.filter;
-  auto i = [](const char* k, int* p, double min) { return Field{k, p, nullptr, nullptr, min}; };
-  auto d = [](const char* k, double* p, double min) { return Field{k, nullptr, p, nullptr, min}; };
-  auto b = [](const char* k, bool* p) { return Field{k, nullptr, nullptr, p}; };
+  auto i = [](const char* k, int* p, double min) { return Field{k, p, nullptr, nullptr, min, nullptr}; };
+  auto d = [](const char* k, double* p, double min) { return Field{k, nullptr, p, nullptr, min, nullptr}; };
+  auto b = [](const char* k, bool* p) { return Field{k, nullptr, nullptr, p, 0.0, nullptr}; };
+  Field start{"initialization", nullptr, nullptr, nullptr, 0.0, &o.initialization};
   return {
+      start,
       i("max_clones", &f.max_clones, 2),
       i("max_features_per_update", &f.max_features_per_update, 1),
       i("min_track_length", &f.min_track_length, 2),
@@ -75,6 +78,14 @@ std::vector<Field> fields(MsckfEstimatorOptions& o) {
       d("static_init.max_accel_std", &o.static_init.max_accel_std, 0.0),
       d("static_init.max_gyro_std", &o.static_init.max_gyro_std, 0.0),
       d("static_init.gravity_tolerance", &o.static_init.gravity_tolerance, 0.0),
+      d("dynamic_init.window_s", &o.dynamic_init.window_s, 0.1),
+      i("dynamic_init.min_frames", &o.dynamic_init.min_frames, 3),
+      i("dynamic_init.min_features", &o.dynamic_init.min_features, 1),
+      i("dynamic_init.min_observations", &o.dynamic_init.min_observations, 2),
+      d("dynamic_init.min_disparity_px", &o.dynamic_init.min_disparity_px, 0.0),
+      d("dynamic_init.max_gravity_error", &o.dynamic_init.max_gravity_error, 1e-6),
+      d("dynamic_init.attitude_std_rad", &o.dynamic_init.attitude_std_rad, 1e-9),
+      d("dynamic_init.velocity_std_mps", &o.dynamic_init.velocity_std_mps, 1e-9),
   };
 }
 
@@ -84,6 +95,12 @@ std::vector<Field> fields(MsckfEstimatorOptions& o) {
 
 void setField(const std::string& path, const Field& field, const YAML::Node& value) {
   if (!value.IsScalar()) fail(path, value, field.key, "expected a scalar");
+  if (field.mode) {
+    const std::optional<InitializationMode> mode = parseInitializationMode(value.as<std::string>());
+    if (!mode) fail(path, value, field.key, "expected static, dynamic or auto");
+    *field.mode = *mode;
+    return;
+  }
   try {
     if (field.flag) {
       *field.flag = value.as<bool>();
@@ -161,6 +178,7 @@ std::string msckfConfigYaml(const MsckfEstimatorOptions& options) {
     if (f.flag) out << (*f.flag ? "true" : "false");
     if (f.integer) out << *f.integer;
     if (f.real) out << *f.real;
+    if (f.mode) out << toString(*f.mode);
     out << "\n";
   }
   return out.str();

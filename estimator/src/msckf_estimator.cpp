@@ -9,7 +9,30 @@ double elapsedMs(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+/// The longest window a start of this mode looks at [s].
+double startWindowS(const MsckfEstimatorOptions& o) {
+  const bool needs_static = o.initialization != InitializationMode::kDynamic;
+  const bool needs_dynamic = o.initialization != InitializationMode::kStatic;
+  return std::max(needs_static ? o.static_init.window_s : 0.0, needs_dynamic ? o.dynamic_init.window_s : 0.0);
+}
+
 }  // namespace
+
+std::optional<InitializationMode> parseInitializationMode(const std::string& text) {
+  if (text == "static") return InitializationMode::kStatic;
+  if (text == "dynamic") return InitializationMode::kDynamic;
+  if (text == "auto") return InitializationMode::kAuto;
+  return std::nullopt;
+}
+
+std::string toString(InitializationMode mode) {
+  switch (mode) {
+    case InitializationMode::kStatic: return "static";
+    case InitializationMode::kDynamic: return "dynamic";
+    case InitializationMode::kAuto: return "auto";
+  }
+  return "static";
+}
 
 MsckfEstimator::MsckfEstimator(MsckfEstimatorOptions options, FeatureFrontend frontend,
                                std::shared_ptr<RelativePoseSource> relative_poses)
@@ -39,7 +62,7 @@ void MsckfEstimator::feedImu(const ImuSample& sample) {
   if (relative_poses_) relative_poses_->feedImu(sample);
   if (!filter_.initialized()) {
     init_buffer_.push_back(sample);
-    const double keep_s = options_.static_init.window_s + 0.1;
+    const double keep_s = startWindowS(options_) + 0.1;
     const auto stale = std::find_if(init_buffer_.begin(), init_buffer_.end(),
                                     [&](const ImuSample& s) { return nsToSeconds(sample.t_ns - s.t_ns) <= keep_s; });
     init_buffer_.erase(init_buffer_.begin(), stale);
@@ -67,27 +90,68 @@ void MsckfEstimator::feedFrame(const FrameInput& frame) {
     ++relative_pose_calls_;
   }
   if (!filter_.initialized()) {
-    // Frames of the still window, for the visual stillness check.
+    // Frames of the start window: the visual stillness check, the dynamic problem.
     if (!missing) init_frames_.emplace_back(frame.t_ns, observations);
-    const double window_s = options_.static_init.window_s;
+    const double window_s = startWindowS(options_);
     while (!init_frames_.empty() && nsToSeconds(frame.t_ns - init_frames_.front().first) > window_s) init_frames_.pop_front();
-    const StaticInitResult init = initializeStatic(init_buffer_, options_.static_init);
-    if (!init.state) return;
-    if (init_frames_.size() >= 2) {
-      const std::string moving = visualMotionReason(init_frames_.front().second, init_frames_.back().second,
-                                                    options_.filter.focal_length_px, options_.static_init);
-      if (!moving.empty()) {
-        ++static_init_rejected_visually_;
-        return;
-      }
-    }
-    init_frames_.clear();
-    filter_.initialize(*init.state);
-    init_buffer_.clear();
-    diagnostics_.initialized_at_ns = init.state->t_ns;
+    if (!tryToInitialize()) return;
   }
   pending_.push_back({frame.t_ns, std::move(observations), missing, std::move(relative_pose)});
   processPending();
+}
+
+bool MsckfEstimator::tryToInitialize() {
+  const bool started = (options_.initialization != InitializationMode::kDynamic && tryStaticInit()) ||
+                       (options_.initialization != InitializationMode::kStatic && tryDynamicInit());
+  if (!started) return false;
+  init_frames_.clear();
+  init_buffer_.clear();
+  diagnostics_.initialized_at_ns = filter_.state().imu.t_ns;
+  return true;
+}
+
+bool MsckfEstimator::tryStaticInit() {
+  const StaticInitResult init = initializeStatic(init_buffer_, options_.static_init);
+  if (!init.state) {
+    diagnostics_.not_started_reason = "static start: " + init.reason;
+    return false;
+  }
+  // Only the frames of the still window (the buffer may span the longer dynamic one).
+  std::size_t first = 0;
+  const TimestampNs last = init_frames_.empty() ? 0 : init_frames_.back().first;
+  while (first < init_frames_.size() && nsToSeconds(last - init_frames_[first].first) > options_.static_init.window_s) ++first;
+  if (init_frames_.size() - first >= 2) {
+    const std::string moving = visualMotionReason(init_frames_[first].second, init_frames_.back().second,
+                                                  options_.filter.focal_length_px, options_.static_init);
+    if (!moving.empty()) {
+      ++static_init_rejected_visually_;
+      diagnostics_.not_started_reason = "static start: " + moving;
+      return false;
+    }
+  }
+  filter_.initialize(*init.state);
+  diagnostics_.not_started_reason.clear();
+  return true;
+}
+
+bool MsckfEstimator::tryDynamicInit() {
+  const TimestampNs td_ns = secondsToNs(options_.filter.time_offset_s);
+  std::vector<DynamicInitFrame> frames;
+  for (const auto& [t_ns, observations] : init_frames_) frames.push_back({t_ns + td_ns, observations});
+  const DynamicInitResult init = initializeDynamic(init_buffer_, frames, options_.filter.T_B_C,
+                                                   options_.filter.focal_length_px, options_.dynamic_init);
+  if (!init.state) {
+    diagnostics_.not_started_reason = "dynamic start: " + init.reason;
+    return false;
+  }
+  MsckfInitialStd start = options_.filter.initial_std;
+  start.attitude_rad = options_.dynamic_init.attitude_std_rad;
+  start.velocity_mps = options_.dynamic_init.velocity_std_mps;
+  filter_.initialize(*init.state, start);
+  initialized_dynamically_ = true;
+  diagnostics_.start = "dynamic";
+  diagnostics_.not_started_reason.clear();
+  return true;
 }
 
 void MsckfEstimator::processPending() {
@@ -141,6 +205,9 @@ EstimatorDiagnostics MsckfEstimator::diagnostics() const {
   d.counters["failures"] = static_cast<double>(filter_.failures().size());
   if (options_.filter.zero_velocity.enabled) d.counters["zero_velocity_frames"] = static_cast<double>(filter_.zeroVelocityFrames());
   d.counters["static_init_rejected_visually"] = static_cast<double>(static_init_rejected_visually_);
+  if (options_.initialization != InitializationMode::kStatic) {
+    d.counters["initialized_dynamically"] = initialized_dynamically_ ? 1.0 : 0.0;
+  }
   if (frontend_calls_ > 0) d.timings_ms["frontend"] = frontend_ms_ / static_cast<double>(frontend_calls_);
   if (filter_calls_ > 0) d.timings_ms["filter"] = filter_ms_ / static_cast<double>(filter_calls_);
   if (relative_poses_) {

@@ -12,7 +12,8 @@
 namespace ssf::pipeline_detail {
 namespace {
 
-BuiltEstimator makeDeadReckoning(const EstimatorRequest&, const RigCalibration& rig) {
+BuiltEstimator makeDeadReckoning(const EstimatorRequest& request, const RigCalibration& rig) {
+  requireStaticStart(request);
   DeadReckoningOptions options;
   options.noise = rig.imu.noise;
   options.time_offset_ns = rig.camera.time_offset_ns;

@@ -3,6 +3,7 @@
 
 #include <ostream>
 
+#include "ssf/estimator/input_error.h"
 #include "ssf/estimator/msckf_config.h"
 #include "ssf/estimator/optimizer/sliding_window_config.h"
 #include "ssf/frontends/tracker_config.h"
@@ -31,15 +32,30 @@ std::function<void(nlohmann::json&)> frontendStats(const std::shared_ptr<Tracker
   };
 }
 
+void requireStaticStart(const EstimatorRequest& request) {
+  if (request.initialization.empty() || request.initialization == "static" || request.initialization == "auto") return;
+  if (request.initialization == "dynamic") {
+    throw InputError("", 0, "initialization",
+                     request.name + " has no dynamic start (msckf and msckf-learned do); use static, auto or ground-truth");
+  }
+  throw InputError("", 0, "initialization", "'" + request.initialization + "' is not static, dynamic or auto");
+}
+
 MsckfEstimatorOptions msckfOptionsFor(const EstimatorRequest& request, const RigCalibration& rig) {
   MsckfEstimatorOptions msckf = ssf::msckfOptionsFor(rig);
   if (!request.estimator_config.empty()) applyMsckfConfig(request.estimator_config, msckf);
+  if (!request.initialization.empty()) {
+    const std::optional<InitializationMode> mode = parseInitializationMode(request.initialization);
+    if (!mode) throw InputError("", 0, "initialization", "'" + request.initialization + "' is not static, dynamic or auto");
+    msckf.initialization = *mode;
+  }
   if (request.log) *request.log << "# effective MSCKF config\n" << msckfConfigYaml(msckf);
   return msckf;
 }
 
 optimizer::SlidingWindowOptions slidingWindowOptionsFor(const EstimatorRequest& request, const RigCalibration& rig,
                                                         optimizer::SlidingWindowMode mode) {
+  requireStaticStart(request);
   optimizer::SlidingWindowOptions options = optimizer::slidingWindowOptionsFor(rig);
   if (!request.estimator_config.empty()) {
     options = optimizer::loadSlidingWindowOptions(request.estimator_config, options);

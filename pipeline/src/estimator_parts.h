@@ -20,7 +20,11 @@ std::shared_ptr<TrackerObservationSource> makeKltSource(const EstimatorRequest& 
 /// Front-end statistics ("frontend" in the diagnostics JSON) of `source`.
 std::function<void(nlohmann::json&)> frontendStats(const std::shared_ptr<TrackerObservationSource>& source);
 
-/// The calibration's sensor values, then the request YAML's `msckf` section.
+/// Refuses a `dynamic` start for an estimator without one (`auto` and `static` pass).
+void requireStaticStart(const EstimatorRequest& request);
+
+/// The calibration's sensor values, then the request YAML's `msckf` section, then the
+/// request's initialization.
 MsckfEstimatorOptions msckfOptionsFor(const EstimatorRequest& request, const RigCalibration& rig);
 
 /// The calibration's sensor values, then the YAML's `sliding_window` section; mode and

@@ -52,6 +52,7 @@ nlohmann::json learnedDiagnostics(const std::filesystem::path& model, std::size_
 
 EstimatorMaker neuralOdometry(const std::string& variant) {
   return [variant](const EstimatorRequest& request, const RigCalibration& rig) {
+    requireStaticStart(request);
     const LoadedFrontend loaded = loadFrontend(request, rig, variant);
     requireVariant(loaded, variant, "neural-" + variant);
     NeuralOdometryOptions options;

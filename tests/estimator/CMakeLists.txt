@@ -145,3 +145,9 @@ ssf_add_gtest(NAME estimator_msckf_config_test
   SOURCES msckf_config_test.cpp
   LINK ssf::estimator
   LABELS estimator unit)
+
+# Dynamic initialization on the feature-level simulation (dynamic_initializer.h).
+ssf_add_gtest(NAME estimator_dynamic_initializer_test
+  SOURCES dynamic_initializer_test.cpp
+  LINK ssf::estimator
+  LABELS estimator unit)

@@ -238,6 +238,31 @@ std::vector<Case> cases() {
                  });
   }
   // --- 3. outputs checked before the work --------------------------------------------
+  // A static start on a platform moving from the first frame never comes: no trajectory,
+  // a non-zero exit and the reason (issue 20).
+  t.push_back({"RunStaticStartWhileMoving",
+               [](const fs::path&, const fs::path& w) {  // a MAV in flight from its first sample
+                 ASSERT_EQ(runSsf("simulate --profile mav --seed 3 --duration 2 --resolution 160x80 --out " +
+                                  quoted(w / "mav")).exit_code, 0);
+               },
+               [](const fs::path&, const fs::path& w) {
+                 return "run --estimator msckf --init static " + quoted(w / "mav") + " --out " + quoted(w / "t.txt");
+               },
+               1,
+               [](const fs::path&, const fs::path&) {
+                 return std::vector<std::string>{"msckf never started (--init static): static start:",
+                                                 "needs --init auto or dynamic"};
+               },
+               noTrajectory});
+  t.push_back({"RunDynamicStartWithoutOne", none,
+               [](const fs::path& d, const fs::path& w) {
+                 return "run --estimator optimizer-classical --init dynamic " + quoted(d) + " --out " + quoted(w / "t.txt");
+               },
+               2,
+               [](const fs::path&, const fs::path&) {
+                 return std::vector<std::string>{"optimizer-classical has no dynamic start"};
+               },
+               noTrajectory});
   t.push_back({"MeasurementsFromAnEstimatorWithoutThem", none,
                [](const fs::path& d, const fs::path& w) { return runOn(d, w) + " --measurements " + quoted(w / "m.csv"); },
                2,

@@ -253,6 +253,9 @@ std::vector<std::string> reportNotes(const Experiment& experiment) {
   if (experiment.initialize_from_ground_truth) {
     notes.push_back("Benchmarking mode: every estimator starts from the ground-truth state at the first frame "
                     "(initialization is not part of this comparison).");
+  } else {
+    notes.push_back("Every estimator starts itself (initialization: " + experiment.initialization +
+                    "; dynamic starts: msckf and msckf-learned, the others wait for rest).");
   }
   notes.push_back("Wall times and speed are in timings.json and in the machine-dependent section at the end of "
                   "report.html (machine_dependent.md), so report.md, report.json and tables/ are identical when "

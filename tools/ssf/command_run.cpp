@@ -38,7 +38,7 @@ struct RunOptions {
   std::string degrade_preset;           ///< none | vision | all; empty = no degradation
   std::string degrade_config;           ///< degradation YAML; empty = none
   std::optional<std::uint64_t> seed;    ///< overrides the degradation config's seed
-  std::string init = "static";          ///< static | ground-truth
+  std::string init = "auto";            ///< static | dynamic | auto | ground-truth
   std::string frontend_config;          ///< feature tracker YAML; empty = built-in defaults
   std::string diagnostics;              ///< diagnostics JSON; empty = not written
   std::string model;                    ///< learned model file; empty = shipped default
@@ -98,6 +98,7 @@ int runRun(const RunOptions& options) {
   request.estimator.model = options.model;
   request.estimator.estimator_config = options.estimator_config;
   request.estimator.device = options.device;
+  if (!from_ground_truth) request.estimator.initialization = options.init;
   request.estimator.replay_measurements = options.replay_measurements;
   request.estimator.log = &std::cout;
   request.measurements_output = options.measurements;
@@ -110,7 +111,6 @@ int runRun(const RunOptions& options) {
   const RunResult& result = pipeline.run;
   const BuiltEstimator& bundle = pipeline.bundle;
 
-  writeTrajectory(result.trajectory, options.output, TrajectoryFormat::kTum);
   DiagnosticsSources sources;
   sources.dataset = options.dataset;
   sources.degradation_source = options.degrade_config.empty() ? "preset " + options.degrade_preset : options.degrade_config;
@@ -118,6 +118,16 @@ int runRun(const RunOptions& options) {
   if (!options.diagnostics.empty()) {
     writeFileAtomically(options.diagnostics, [&](std::ostream& out) { out << diagnostics.dump(2) << "\n"; });
   }
+  if (!result.diagnostics.initialized_at_ns) {
+    // An empty trajectory is no result: say why and write none.
+    std::cerr << "ssf run: error: " << options.estimator << " never started (--init " << options.init << "): "
+              << (result.diagnostics.not_started_reason.empty() ? "no start attempted"
+                                                                 : result.diagnostics.not_started_reason)
+              << (options.init == "static" ? "; a platform that moves from the start needs --init auto or dynamic" : "")
+              << "\n";
+    return 1;
+  }
+  writeTrajectory(result.trajectory, options.output, TrajectoryFormat::kTum);
   if (!options.states.empty()) writeStateCsv(statesAsGroundTruthRows(result.states), options.states);
   if (!options.measurements.empty()) {
     writeFileAtomically(options.measurements, [&](std::ostream& out) {
@@ -136,9 +146,6 @@ int runRun(const RunOptions& options) {
     std::cerr << "ssf run: warning: " << pipeline.frames_textureless << " of " << result.diagnostics.frames
               << " frames have no usable texture (blank or constant images, e.g. all black): the camera saw "
                  "nothing there (frames_textureless in the diagnostics)\n";
-  }
-  if (!result.diagnostics.initialized_at_ns) {
-    std::cerr << "ssf run: warning: the estimator never initialized; the trajectory is empty\n";
   }
   std::cout << "wrote " << options.output << (options.diagnostics.empty() ? "" : " and " + options.diagnostics)
             << "\n";
@@ -163,9 +170,11 @@ Command registerRun(CLI::App& app) {
       ->check(CLI::ExistingFile)
       ->excludes(preset);
   sub->add_option("--seed", options->seed, "Seed of the degradations (overrides the config's)")->check(WholeNumber());
-  sub->add_option("--init", options->init, "Initialization: static, ground-truth (benchmarking)")
+  sub->add_option("--init", options->init,
+                  "Start: static (wait for rest), dynamic (while moving: msckf, msckf-learned), auto (static at "
+                  "rest, else dynamic where the estimator has it), ground-truth (benchmarking)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"static", "ground-truth"}));
+      ->check(CLI::IsMember({"static", "dynamic", "auto", "ground-truth"}));
   sub->add_option("--frontend-config", options->frontend_config, "Feature tracker YAML (config/frontends/klt.yaml)")
       ->check(CLI::ExistingFile);
   sub->add_option("--diagnostics", options->diagnostics, "Write diagnostics JSON here");

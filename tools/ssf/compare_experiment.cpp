@@ -11,6 +11,7 @@
 
 #include "ssf/degradations/labels.h"
 #include "ssf/estimator/input_error.h"
+#include "ssf/estimator/msckf_estimator.h"
 #include "ssf/evaluation/alignment.h"
 
 namespace ssf::cli {
@@ -377,8 +378,11 @@ Experiment parseExperiment(const std::string& yaml_text, const std::string& sour
   if (root["description"]) x.description = text(ctx, root["description"], "description");
   if (root["initialization"]) {
     const std::string init = text(ctx, root["initialization"], "initialization");
-    if (init != "ground-truth" && init != "static") ctx.fail(root["initialization"], "initialization", "must be ground-truth or static");
+    if (init != "ground-truth" && !parseInitializationMode(init)) {
+      ctx.fail(root["initialization"], "initialization", "must be ground-truth, static, dynamic or auto");
+    }
     x.initialize_from_ground_truth = init == "ground-truth";
+    if (!x.initialize_from_ground_truth) x.initialization = init;
   }
   if (root["seeds"]) {
     const YAML::Node seeds = root["seeds"];

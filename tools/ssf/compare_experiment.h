@@ -83,6 +83,7 @@ struct Experiment {
   std::vector<SkippedEstimator> skipped_estimators;  ///< listed but not registered in this build
   std::vector<std::uint64_t> seeds = {1};            ///< degradation seeds; one run per seed
   bool initialize_from_ground_truth = true;          ///< benchmarking start (flagged in the report)
+  std::string initialization = "static";             ///< otherwise: static | dynamic | auto (EstimatorRequest)
   evaluation::EvaluationOptions evaluation;          ///< alignment, KITTI lengths, RPE deltas
   std::string alignment_name = "posyaw";
   FailureCriteria failure;

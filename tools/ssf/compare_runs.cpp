@@ -42,7 +42,7 @@ std::string runKey(const Experiment& experiment, const PreparedDataset& dataset,
       hash.addFileContents(*file);
     }
   }
-  hash.add(experiment.initialize_from_ground_truth ? "init ground-truth" : "init static");
+  hash.add(experiment.initialize_from_ground_truth ? "init ground-truth" : "init " + experiment.initialization);
   return hash.hex();
 }
 
@@ -140,6 +140,7 @@ RunRecord executeRun(const RunSpec& run, const Experiment& experiment, const Pre
   request.estimator = experiment.estimators[run.estimator].request;
   request.degradation = run.degradation;
   request.initialize_from_ground_truth = experiment.initialize_from_ground_truth;
+  if (!experiment.initialize_from_ground_truth) request.estimator.initialization = experiment.initialization;
   request.progress = progress;
 
   RunRecord record;

@@ -66,8 +66,9 @@ nlohmann::json runDiagnosticsJson(const PipelineRequest& request, const Diagnost
   j["sequence"] = sequence.name;
   // Benchmarking shortcut: the estimator did not have to initialize itself.
   j["initialized_from_ground_truth"] = d.initialized_from_ground_truth;
-  j["initialization"] = d.initialized_from_ground_truth ? "ground-truth (benchmarking, not a real start)" : "static";
+  j["initialization"] = d.initialized_from_ground_truth ? "ground-truth (benchmarking, not a real start)" : d.start;
   j["initialized"] = d.initialized_at_ns.has_value();
+  if (!d.initialized_at_ns) j["not_started_reason"] = d.not_started_reason;
   j["initialized_at_s"] = d.initialized_at_ns ? nlohmann::json(nsToSeconds(*d.initialized_at_ns)) : nlohmann::json();
   if (request.degradation) {
     j["degradation"] = {{"source", sources.degradation_source},

@@ -40,6 +40,8 @@ struct EstimatorDiagnostics {
   std::size_t frames_missing = 0;
   bool initialized_from_ground_truth = false;   ///< benchmarking mode, flagged in outputs
   std::optional<TimestampNs> initialized_at_ns; ///< first initialization
+  std::string start = "static";                 ///< how it started itself: static | dynamic
+  std::string not_started_reason;               ///< while not initialized: why the last try was refused
   std::vector<FailureEvent> failures;           ///< divergences detected (then re-initialized)
   std::map<std::string, double> counters;       ///< estimator-specific (e.g. mean tracked features)
   std::map<std::string, double> timings_ms;     ///< mean wall time per stage [ms]

@@ -2,11 +2,13 @@
 // The MSCKF section of an estimator YAML (`ssf run --estimator-config FILE`):
 //
 //   msckf:                    # every key optional; absent keys keep the built-in value
+//     initialization: static  # static | dynamic | auto (msckf_estimator.h)
 //     max_clones: 11
 //     pixel_noise_px: 1.0
 //     triangulation: {max_depth_m: 60.0}
 //     relative_pose: {variance_scale: 1.0}   # msckf-learned only
 //     static_init: {window_s: 1.0}
+//     dynamic_init: {window_s: 1.0}           # dynamic_initializer.h
 //     zero_velocity: {enabled: true}          # ZUPT at rest (zero_velocity_detector.h)
 //
 // Other top-level sections (other estimators' settings) are ignored. Unknown keys

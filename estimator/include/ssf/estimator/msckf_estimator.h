@@ -1,10 +1,12 @@
 #pragma once
 // The MSCKF as an Estimator (estimator.h): a feature front end given as a function
 // (image -> observations, e.g. the KLT tracker of frontends/, which estimator/ must
-// not depend on) feeding MsckfFilter. Static initialization unless initialized from
-// a known state: the IMU window must be still (static_initializer.h) and so must the
-// features over the same window (a MAV in smooth flight or a cruising car passes
-// the IMU test alone). A frame waits (observations kept) until the IMU reaches its IMU
+// not depend on) feeding MsckfFilter. Unless initialized from a known state it starts
+// itself (`initialization`): static — the IMU window must be still
+// (static_initializer.h) and so must the features over the same window (a MAV in
+// smooth flight or a cruising car passes the IMU test alone); dynamic — gravity,
+// velocity and scale from a window of tracks and the IMU while moving
+// (dynamic_initializer.h); auto — static when at rest, else dynamic. A frame waits (observations kept) until the IMU reaches its IMU
 // time t_cam + td, so a positive time offset larger than the IMU period works with
 // the runner's bracketing; its pose enters the trajectory then.
 // With a RelativePoseSource (msckf-learned) every frame also goes to the source, and
@@ -22,9 +24,16 @@
 #include "ssf/estimator/feature_observation.h"
 #include "ssf/estimator/msckf_filter.h"
 #include "ssf/estimator/relative_pose_measurement.h"
+#include "ssf/estimator/dynamic_initializer.h"
 #include "ssf/estimator/static_initializer.h"
 
 namespace ssf {
+
+enum class InitializationMode { kStatic, kDynamic, kAuto };
+
+/// "static" | "dynamic" | "auto"; nullopt for anything else.
+std::optional<InitializationMode> parseInitializationMode(const std::string& text);
+std::string toString(InitializationMode mode);
 
 /// Turns a present frame into undistorted normalized observations with track ids.
 /// Called for every frame with an image, also before initialization, so tracks persist.
@@ -32,7 +41,9 @@ using FeatureFrontend = std::function<FrameObservations(const FrameInput&)>;
 
 struct MsckfEstimatorOptions {
   MsckfOptions filter;              ///< the filter
-  StaticInitOptions static_init;    ///< used unless initialized from a known state
+  InitializationMode initialization = InitializationMode::kStatic;  ///< unless initialized from a known state
+  StaticInitOptions static_init;    ///< static and auto
+  DynamicInitOptions dynamic_init;  ///< dynamic and auto
 };
 
 class MsckfEstimator final : public Estimator {
@@ -59,6 +70,10 @@ class MsckfEstimator final : public Estimator {
     std::optional<RelativePoseMeasurement> relative_pose;
   };
   void processPending();
+  /// Tries the configured start on the buffered window; true once the filter runs.
+  bool tryToInitialize();
+  bool tryStaticInit();
+  bool tryDynamicInit();
 
   MsckfEstimatorOptions options_;
   std::deque<PendingFrame> pending_;
@@ -66,8 +81,9 @@ class MsckfEstimator final : public Estimator {
   std::shared_ptr<RelativePoseSource> relative_poses_;
   MsckfFilter filter_;
   std::vector<ImuSample> init_buffer_;   ///< samples for static initialization
-  std::deque<std::pair<TimestampNs, FrameObservations>> init_frames_;  ///< frames of the still window
+  std::deque<std::pair<TimestampNs, FrameObservations>> init_frames_;  ///< frames of the start window (camera clock)
   std::size_t static_init_rejected_visually_ = 0;  ///< IMU said still, the image said moving
+  bool initialized_dynamically_ = false;
   Trajectory trajectory_;
   EstimatorDiagnostics diagnostics_;
   double frontend_ms_ = 0.0, filter_ms_ = 0.0;
