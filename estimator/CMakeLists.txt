@@ -10,6 +10,7 @@ ssf_add_library(NAME estimator
     src/imu_propagation.cpp
     src/static_initializer.cpp
     src/dynamic_initializer.cpp
+    src/initialization_mode.cpp
     src/dead_reckoning.cpp
     src/runner.cpp
     src/triangulation.cpp
@@ -47,6 +48,7 @@ ssf_add_library(NAME optimizer
     src/optimizer/robust_loss.cpp
     src/optimizer/learned_residual_weighting.cpp
     src/optimizer/sliding_window_estimator.cpp
+    src/optimizer/sliding_window_start.cpp
     src/optimizer/sliding_window_state.cpp
     src/optimizer/sliding_window_prediction.cpp
     src/optimizer/sliding_window_learned_gate.cpp

@@ -11,28 +11,11 @@ double elapsedMs(std::chrono::steady_clock::time_point start) {
 
 /// The longest window a start of this mode looks at [s].
 double startWindowS(const MsckfEstimatorOptions& o) {
-  const bool needs_static = o.initialization != InitializationMode::kDynamic;
-  const bool needs_dynamic = o.initialization != InitializationMode::kStatic;
-  return std::max(needs_static ? o.static_init.window_s : 0.0, needs_dynamic ? o.dynamic_init.window_s : 0.0);
+  return std::max(triesStatic(o.initialization) ? o.static_init.window_s : 0.0,
+                  triesDynamic(o.initialization) ? o.dynamic_init.window_s : 0.0);
 }
 
 }  // namespace
-
-std::optional<InitializationMode> parseInitializationMode(const std::string& text) {
-  if (text == "static") return InitializationMode::kStatic;
-  if (text == "dynamic") return InitializationMode::kDynamic;
-  if (text == "auto") return InitializationMode::kAuto;
-  return std::nullopt;
-}
-
-std::string toString(InitializationMode mode) {
-  switch (mode) {
-    case InitializationMode::kStatic: return "static";
-    case InitializationMode::kDynamic: return "dynamic";
-    case InitializationMode::kAuto: return "auto";
-  }
-  return "static";
-}
 
 MsckfEstimator::MsckfEstimator(MsckfEstimatorOptions options, FeatureFrontend frontend,
                                std::shared_ptr<RelativePoseSource> relative_poses)

@@ -36,7 +36,8 @@ void requireStaticStart(const EstimatorRequest& request) {
   if (request.initialization.empty() || request.initialization == "static" || request.initialization == "auto") return;
   if (request.initialization == "dynamic") {
     throw InputError("", 0, "initialization",
-                     request.name + " has no dynamic start (msckf and msckf-learned do); use static, auto or ground-truth");
+                     request.name + " has no dynamic start (msckf, msckf-learned, optimizer-classical and "
+                                    "optimizer-full do); use static, auto or ground-truth");
   }
   throw InputError("", 0, "initialization", "'" + request.initialization + "' is not static, dynamic or auto");
 }
@@ -55,10 +56,16 @@ MsckfEstimatorOptions msckfOptionsFor(const EstimatorRequest& request, const Rig
 
 optimizer::SlidingWindowOptions slidingWindowOptionsFor(const EstimatorRequest& request, const RigCalibration& rig,
                                                         optimizer::SlidingWindowMode mode) {
-  requireStaticStart(request);
+  // The hybrid window has no tracks for a dynamic start.
+  if (mode == optimizer::SlidingWindowMode::kHybrid) requireStaticStart(request);
   optimizer::SlidingWindowOptions options = optimizer::slidingWindowOptionsFor(rig);
   if (!request.estimator_config.empty()) {
     options = optimizer::loadSlidingWindowOptions(request.estimator_config, options);
+  }
+  if (!request.initialization.empty()) {
+    const std::optional<InitializationMode> start = parseInitializationMode(request.initialization);
+    if (!start) throw InputError("", 0, "initialization", "'" + request.initialization + "' is not static, dynamic or auto");
+    options.initialization = *start;
   }
   options.mode = mode;
   options.name = request.name;

@@ -204,5 +204,36 @@ TEST(LearnedResidualWeighting, TranslationBiasSplitsTheVariance) {
   }
 }
 
+// A start while moving (dynamic_initializer.h) from the tracks: no ground truth, no rest.
+TEST(SlidingWindowDynamicStart, ClassicalStartsInFlight) {
+  const FeatureSimulation sim(simOptions(7, 16.0));  // moving from the first sample
+  SlidingWindowOptions options = test::slidingWindowSimulationOptions(sim, SlidingWindowMode::kClassical);
+  RunnerInput input = test::simulationRunnerInput(sim);
+  for (const InitializationMode mode : {InitializationMode::kStatic, InitializationMode::kAuto}) {
+    options.initialization = mode;
+    SlidingWindowEstimator estimator(options, nullptr, test::simulatedFrontend(sim));
+    const RunResult run = runEstimator(estimator, input, {});
+    if (mode == InitializationMode::kStatic) {
+      EXPECT_TRUE(run.trajectory.empty()) << "a static start must not accept a moving platform";
+      EXPECT_NE(run.diagnostics.not_started_reason.find("static start"), std::string::npos);
+      continue;
+    }
+    ASSERT_FALSE(run.trajectory.empty()) << run.diagnostics.not_started_reason;
+    EXPECT_EQ(run.diagnostics.start, "dynamic");
+    EXPECT_LT(nsToSeconds(*run.diagnostics.initialized_at_ns - sim.imu().front().t_ns), 1.2);
+    EXPECT_TRUE(run.diagnostics.failures.empty());
+    // Aligned at the first pose in position and yaw (what a start cannot know), the end
+    // of about 19 m: within 1 % (the MSCKF from the same start: 0.4 %).
+    const ImuState first = sim.trueState(run.trajectory.front().t_ns);
+    const Eigen::Matrix3d dR =
+        first.q_W_B.toRotationMatrix() * run.trajectory.front().T_W_B.rotation().toRotationMatrix().transpose();
+    const Eigen::AngleAxisd yaw(std::atan2(dR(1, 0), dR(0, 0)), Eigen::Vector3d::UnitZ());
+    const Eigen::Vector3d end = first.p_W_B + yaw * (run.trajectory.back().T_W_B.translation() -
+                                                     run.trajectory.front().T_W_B.translation());
+    const double error = (end - sim.trueState(run.trajectory.back().t_ns).p_W_B).norm();
+    EXPECT_LT(error, 0.01 * FeatureSimulation::distance(nsToSeconds(run.trajectory.front().t_ns), 16.0)) << error;
+  }
+}
+
 }  // namespace
 }  // namespace ssf::optimizer

@@ -256,11 +256,11 @@ std::vector<Case> cases() {
                noTrajectory});
   t.push_back({"RunDynamicStartWithoutOne", none,
                [](const fs::path& d, const fs::path& w) {
-                 return "run --estimator optimizer-classical --init dynamic " + quoted(d) + " --out " + quoted(w / "t.txt");
+                 return "run --estimator imu-dead-reckoning --init dynamic " + quoted(d) + " --out " + quoted(w / "t.txt");
                },
                2,
                [](const fs::path&, const fs::path&) {
-                 return std::vector<std::string>{"optimizer-classical has no dynamic start"};
+                 return std::vector<std::string>{"imu-dead-reckoning has no dynamic start"};
                },
                noTrajectory});
   t.push_back({"MeasurementsFromAnEstimatorWithoutThem", none,

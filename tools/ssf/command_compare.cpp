@@ -255,7 +255,8 @@ std::vector<std::string> reportNotes(const Experiment& experiment) {
                     "(initialization is not part of this comparison).");
   } else {
     notes.push_back("Every estimator starts itself (initialization: " + experiment.initialization +
-                    "; dynamic starts: msckf and msckf-learned, the others wait for rest).");
+                    "; dynamic starts: msckf, msckf-learned, optimizer-classical and optimizer-full; the others wait "
+                    "for rest).");
   }
   notes.push_back("Wall times and speed are in timings.json and in the machine-dependent section at the end of "
                   "report.html (machine_dependent.md), so report.md, report.json and tables/ are identical when "

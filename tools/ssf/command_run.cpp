@@ -171,8 +171,9 @@ Command registerRun(CLI::App& app) {
       ->excludes(preset);
   sub->add_option("--seed", options->seed, "Seed of the degradations (overrides the config's)")->check(WholeNumber());
   sub->add_option("--init", options->init,
-                  "Start: static (wait for rest), dynamic (while moving: msckf, msckf-learned), auto (static at "
-                  "rest, else dynamic where the estimator has it), ground-truth (benchmarking)")
+                  "Start: static (wait for rest), dynamic (while moving, from the KLT tracks: msckf, msckf-learned, "
+                  "optimizer-classical, optimizer-full), auto (static at rest, else dynamic where the estimator has "
+                  "it), ground-truth (benchmarking)")
       ->capture_default_str()
       ->check(CLI::IsMember({"static", "dynamic", "auto", "ground-truth"}));
   sub->add_option("--frontend-config", options->frontend_config, "Feature tracker YAML (config/frontends/klt.yaml)")

@@ -11,7 +11,7 @@
 
 #include "ssf/degradations/labels.h"
 #include "ssf/estimator/input_error.h"
-#include "ssf/estimator/msckf_estimator.h"
+#include "ssf/estimator/initialization_mode.h"
 #include "ssf/evaluation/alignment.h"
 
 namespace ssf::cli {

@@ -24,6 +24,7 @@ EstimatorDiagnostics SlidingWindowEstimator::diagnostics() const {
   d.counters["gated_imu_windows"] = static_cast<double>(stats_.gated_imu);
   d.counters["gating_resolves"] = static_cast<double>(stats_.resolves);
   d.counters["failures"] = static_cast<double>(diagnostics_.failures.size());
+  if (triesDynamic(options_.initialization)) d.counters["initialized_dynamically"] = initialized_dynamically_ ? 1.0 : 0.0;
   d.counters["learned_rotation_floored"] = static_cast<double>(stats_.rotation_floored);
   d.counters["learned_rejected"] = static_cast<double>(stats_.learned_rejected);
   if (stats_.biased_factors > 0) {

@@ -86,12 +86,7 @@ void SlidingWindowEstimator::feedFrame(const FrameInput& frame) {
     ++stats_.learned_calls;
     if (pending.learned) learned_log_.push_back(*pending.learned);
   }
-  if (window_.empty() && pending_.empty() && !init_state_) {
-    const StaticInitResult init = initializeStatic(imu_, options_.static_init);
-    if (!init.state) return;   // not still yet: this frame gets no pose
-    init_state_ = init.state;
-    initialized_from_static_ = true;
-  }
+  if (window_.empty() && pending_.empty() && !init_state_ && !tryToStart(pending)) return;  // no pose yet
   pending_.push_back(std::move(pending));
   processPending();
 }
@@ -147,7 +142,10 @@ void SlidingWindowEstimator::startFromInitialState(const PendingFrame& frame, Ti
     }
   }
   state.t_ns = t_imu_ns;
-  startWindow(state, frame, 1.0, initialized_from_static_);
+  InitialStdOptions dynamic_std = options_.initial_std;
+  dynamic_std.attitude_rad = options_.dynamic_init.attitude_std_rad;
+  dynamic_std.velocity_mps = options_.dynamic_init.velocity_std_mps;
+  startWindow(state, frame, 1.0, initialized_from_static_, initialized_dynamically_ ? &dynamic_std : nullptr);
   init_state_.reset();
   recordPose(frame);
 }
@@ -179,7 +177,7 @@ void SlidingWindowEstimator::optimizeWindow(const PendingFrame& frame) {
 }
 
 void SlidingWindowEstimator::startWindow(const ImuState& state, const PendingFrame& frame, double std_inflation,
-                                         bool static_start) {
+                                         bool static_start, const InitialStdOptions* start_std) {
   window_.clear();
   tracks_.clear();
   prior_.reset();
@@ -191,16 +189,17 @@ void SlidingWindowEstimator::startWindow(const ImuState& state, const PendingFra
   first->ba() = state.accel_bias;
   first->bias_alpha = learnedBiasAlpha();
   if (frame.learned) first->bias_std = stationaryBiasStd(*frame.learned, first->bias_alpha);
-  fixGauge(*first, std_inflation, static_start);
+  fixGauge(*first, std_inflation, static_start, start_std);
   addObservations(*first, frame.observations);
   window_.push_back(std::move(first));
   last_good_ = frameState(*window_.back());
   if (!diagnostics_.initialized_at_ns) diagnostics_.initialized_at_ns = window_.back()->t_imu_ns;
 }
 
-void SlidingWindowEstimator::fixGauge(WindowFrame& first, double std_inflation, bool static_start) {
+void SlidingWindowEstimator::fixGauge(WindowFrame& first, double std_inflation, bool static_start,
+                                      const InitialStdOptions* start_std) {
   first.bias_prior = true;
-  prior_ = makeGaugePrior(first, options_.initial_std, std_inflation, static_start);
+  prior_ = makeGaugePrior(first, start_std ? *start_std : options_.initial_std, std_inflation, static_start);
 }
 
 void SlidingWindowEstimator::recordPose(const PendingFrame& frame) {

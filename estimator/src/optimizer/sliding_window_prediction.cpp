@@ -67,7 +67,7 @@ void SlidingWindowEstimator::trimImuBuffer() {
     keep_from = pending_.front().t_cam_ns + secondsToNs(options_.time_offset_s) - secondsToNs(0.5);
     if (init_state_) keep_from = std::min(keep_from, init_state_->t_ns);
   } else {
-    keep_from = imu_.back().t_ns - secondsToNs(options_.static_init.window_s + 0.2);
+    keep_from = imu_.back().t_ns - secondsToNs(startWindowS() + 0.2);
   }
   // Keep the last sample at or before keep_from (integration brackets with it).
   auto first_after = std::upper_bound(imu_.begin(), imu_.end(), keep_from,

@@ -25,15 +25,10 @@
 #include "ssf/estimator/msckf_filter.h"
 #include "ssf/estimator/relative_pose_measurement.h"
 #include "ssf/estimator/dynamic_initializer.h"
+#include "ssf/estimator/initialization_mode.h"
 #include "ssf/estimator/static_initializer.h"
 
 namespace ssf {
-
-enum class InitializationMode { kStatic, kDynamic, kAuto };
-
-/// "static" | "dynamic" | "auto"; nullopt for anything else.
-std::optional<InitializationMode> parseInitializationMode(const std::string& text);
-std::string toString(InitializationMode mode);
 
 /// Turns a present frame into undistorted normalized observations with track ids.
 /// Called for every frame with an image, also before initialization, so tracks persist.

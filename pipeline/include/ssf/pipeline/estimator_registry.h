@@ -33,9 +33,9 @@ struct EstimatorRequest {
   std::string replay_measurements;  ///< hybrid-replay: recorded learned measurements CSV (`ssf run --measurements`)
   std::string device = "cpu";    ///< learned estimators: where the network runs (cpu | cuda)
   /// How an estimator starts itself (when not given a known state): static | dynamic |
-  /// auto (static at rest, else dynamic); empty = its config's. Only the MSCKF family
-  /// (msckf, msckf-learned) has a dynamic start: asking others for `dynamic` is an error,
-  /// `auto` lets them wait for rest.
+  /// auto (static at rest, else dynamic); empty = its config's. Those with KLT tracks
+  /// (msckf, msckf-learned, optimizer-classical, optimizer-full) have a dynamic start;
+  /// asking the others for `dynamic` is an error, `auto` lets them wait for rest.
   std::string initialization;
   std::ostream* log = nullptr;   ///< where the effective configs are printed; nullptr = quiet
 };

@@ -126,9 +126,18 @@ class SlidingWindowEstimator final : public Estimator {
   std::unique_ptr<WindowFrame> newFrame(const PendingFrame& frame, TimestampNs t_imu_ns);
   /// Solves the window with the newest frame in it, then accepts it or recovers.
   void optimizeWindow(const PendingFrame& frame);
-  void startWindow(const ImuState& state, const PendingFrame& frame, double std_inflation, bool static_start);
+  /// `start_std`: the gauge prior's std when not options.initial_std (a dynamic start's).
+  void startWindow(const ImuState& state, const PendingFrame& frame, double std_inflation, bool static_start,
+                   const InitialStdOptions* start_std = nullptr);
   /// The gauge prior on `first` (makeGaugePrior), with its learned-bias prior.
-  void fixGauge(WindowFrame& first, double std_inflation, bool static_start);
+  void fixGauge(WindowFrame& first, double std_inflation, bool static_start, const InitialStdOptions* start_std = nullptr);
+
+  // Starting without a known state (sliding_window_start.cpp).
+  /// Buffers the frame's tracks and tries the configured start; true once init_state_ is set.
+  bool tryToStart(const PendingFrame& frame);
+  bool tryStaticStart();
+  bool tryDynamicStart();
+  double startWindowS() const;
   void recordPose(const PendingFrame& frame);
 
   // IMU buffer and prediction (sliding_window_prediction.cpp).
@@ -233,6 +242,8 @@ class SlidingWindowEstimator final : public Estimator {
   std::vector<ImuSample> imu_;                  ///< buffered samples (trimmed)
   std::optional<ImuState> init_state_;          ///< known or static start, until the first frame is processed
   bool initialized_from_static_ = false;
+  bool initialized_dynamically_ = false;
+  std::deque<DynamicInitFrame> start_frames_;   ///< tracks of the start window (IMU clock) until the start
   std::deque<PendingFrame> pending_;
   std::deque<std::unique_ptr<WindowFrame>> window_;   ///< stable block addresses
   std::uint64_t next_frame_id_ = 1;

@@ -10,6 +10,8 @@
 #include "ssf/estimator/imu.h"
 #include "ssf/estimator/optimizer/imu_preintegration.h"
 #include "ssf/estimator/se3.h"
+#include "ssf/estimator/dynamic_initializer.h"
+#include "ssf/estimator/initialization_mode.h"
 #include "ssf/estimator/static_initializer.h"
 #include "ssf/estimator/triangulation.h"
 
@@ -199,7 +201,11 @@ struct SlidingWindowOptions {
   VisualResidualOptions visual;
   InitialStdOptions initial_std;
   FailureDetectionOptions failure;
-  StaticInitOptions static_init;       ///< used unless initialized from a known state
+  /// Unless initialized from a known state. dynamic needs the KLT tracks (classical and
+  /// full modes); the hybrid mode starts static only.
+  InitializationMode initialization = InitializationMode::kStatic;
+  StaticInitOptions static_init;       ///< static and auto
+  DynamicInitOptions dynamic_init;     ///< dynamic and auto
 
   double marginalization_eigenvalue_epsilon = 1e-8;  ///< relative; see marginalization.h [-]
 };
