@@ -81,8 +81,21 @@ sliding_window:
     starvation_min_tracks: 5
     learned_divergence_frames: 20        # hybrid: this many recent frames ...
     learned_divergence_rejections: 10    #   with at least this many learned measurements failing the outlier test: divergence, re-initialize (0 frames disables)
-  static_init:                     # used unless --init ground-truth
+  initialization: static           # unless --init ground-truth: static | dynamic | auto (dynamic needs the KLT
+                                   #   tracks: classical and full modes); `ssf run --init` overrides
+  static_init:                     # static and auto
     window_s: 1.0
     max_accel_std: 1.5
     max_gyro_std: 0.1
     gravity_tolerance: 0.5
+  dynamic_init:                    # dynamic and auto (estimator/include/ssf/estimator/dynamic_initializer.h)
+    window_s: 1.0                  # frames over this span form the problem [s]
+    min_frames: 5
+    min_features: 20               # seen in at least min_observations frames
+    min_observations: 4
+    min_disparity_px: 10           # mean track motion over the window, less is too little parallax
+    max_gravity_error: 2           # the linear solution's |g| off by more: the window disagrees [m/s^2]
+    max_reprojection_rms_px: 2     # after refinement, more: the window disagrees
+    pixel_std_px: 1                # tracking noise for the start's own uncertainty
+    attitude_std_rad: 0.03         # handed to the window; a start less sure is refused
+    velocity_std_mps: 0.3

@@ -84,6 +84,8 @@ std::vector<Field> fields(MsckfEstimatorOptions& o) {
       i("dynamic_init.min_observations", &o.dynamic_init.min_observations, 2),
       d("dynamic_init.min_disparity_px", &o.dynamic_init.min_disparity_px, 0.0),
       d("dynamic_init.max_gravity_error", &o.dynamic_init.max_gravity_error, 1e-6),
+      d("dynamic_init.max_reprojection_rms_px", &o.dynamic_init.max_reprojection_rms_px, 1e-6),
+      d("dynamic_init.pixel_std_px", &o.dynamic_init.pixel_std_px, 1e-6),
       d("dynamic_init.attitude_std_rad", &o.dynamic_init.attitude_std_rad, 1e-9),
       d("dynamic_init.velocity_std_mps", &o.dynamic_init.velocity_std_mps, 1e-9),
   };

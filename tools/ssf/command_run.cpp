@@ -39,6 +39,7 @@ struct RunOptions {
   std::string degrade_config;           ///< degradation YAML; empty = none
   std::optional<std::uint64_t> seed;    ///< overrides the degradation config's seed
   std::string init = "auto";            ///< static | dynamic | auto | ground-truth
+  bool init_given = false;              ///< --init on the command line (else an estimator YAML's `initialization` stands)
   std::string frontend_config;          ///< feature tracker YAML; empty = built-in defaults
   std::string diagnostics;              ///< diagnostics JSON; empty = not written
   std::string model;                    ///< learned model file; empty = shipped default
@@ -98,7 +99,10 @@ int runRun(const RunOptions& options) {
   request.estimator.model = options.model;
   request.estimator.estimator_config = options.estimator_config;
   request.estimator.device = options.device;
-  if (!from_ground_truth) request.estimator.initialization = options.init;
+  // --init wins; without it an estimator YAML's own `initialization` stands, else auto.
+  if (!from_ground_truth && (options.init_given || options.estimator_config.empty())) {
+    request.estimator.initialization = options.init;
+  }
   request.estimator.replay_measurements = options.replay_measurements;
   request.estimator.log = &std::cout;
   request.measurements_output = options.measurements;
@@ -120,10 +124,15 @@ int runRun(const RunOptions& options) {
   }
   if (!result.diagnostics.initialized_at_ns) {
     // An empty trajectory is no result: say why and write none.
-    std::cerr << "ssf run: error: " << options.estimator << " never started (--init " << options.init << "): "
+    const bool from_cli = options.init_given || options.estimator_config.empty();
+    std::cerr << "ssf run: error: " << options.estimator << " never started ("
+              << (from_cli ? "--init " + options.init : "the initialization of " + options.estimator_config) << "): "
               << (result.diagnostics.not_started_reason.empty() ? "no start attempted"
                                                                  : result.diagnostics.not_started_reason)
-              << (options.init == "static" ? "; a platform that moves from the start needs --init auto or dynamic" : "")
+              << (result.diagnostics.not_started_reason.rfind("static start", 0) == 0 &&
+                          (options.init == "static" || !from_cli)
+                      ? "; a platform that moves from the start needs --init auto or dynamic"
+                      : "")
               << "\n";
     return 1;
   }
@@ -173,7 +182,7 @@ Command registerRun(CLI::App& app) {
   sub->add_option("--init", options->init,
                   "Start: static (wait for rest), dynamic (while moving, from the KLT tracks: msckf, msckf-learned, "
                   "optimizer-classical, optimizer-full), auto (static at rest, else dynamic where the estimator has "
-                  "it), ground-truth (benchmarking)")
+                  "it), ground-truth (benchmarking); without it: an --estimator-config's `initialization`, else auto")
       ->capture_default_str()
       ->check(CLI::IsMember({"static", "dynamic", "auto", "ground-truth"}));
   sub->add_option("--frontend-config", options->frontend_config, "Feature tracker YAML (config/frontends/klt.yaml)")
@@ -194,7 +203,11 @@ Command registerRun(CLI::App& app) {
   sub->add_option("--replay-measurements", options->replay_measurements,
                   "hybrid-replay: recorded learned measurements (CSV of --measurements) fed instead of a network")
       ->check(CLI::ExistingFile);
-  return {sub, [options] { return runRun(*options); }};
+  CLI::Option* init = sub->get_option("--init");
+  return {sub, [options, init] {
+            options->init_given = init->count() > 0;
+            return runRun(*options);
+          }};
 }
 
 }  // namespace ssf::cli

@@ -124,10 +124,22 @@ std::vector<Field> fields(SlidingWindowOptions& o) {
       i("failure.learned_divergence_rejections", &o.failure.learned_divergence_rejections),
       i("failure.starvation_min_observed", &o.failure.starvation_min_observed),
       i("failure.starvation_min_tracks", &o.failure.starvation_min_tracks),
+      choiceField("initialization", &o.initialization,
+                  {InitializationMode::kStatic, InitializationMode::kDynamic, InitializationMode::kAuto}),
       d("static_init.window_s", &o.static_init.window_s),
       d("static_init.max_accel_std", &o.static_init.max_accel_std),
       d("static_init.max_gyro_std", &o.static_init.max_gyro_std),
       d("static_init.gravity_tolerance", &o.static_init.gravity_tolerance),
+      d("dynamic_init.window_s", &o.dynamic_init.window_s),
+      i("dynamic_init.min_frames", &o.dynamic_init.min_frames),
+      i("dynamic_init.min_features", &o.dynamic_init.min_features),
+      i("dynamic_init.min_observations", &o.dynamic_init.min_observations),
+      d("dynamic_init.min_disparity_px", &o.dynamic_init.min_disparity_px),
+      d("dynamic_init.max_gravity_error", &o.dynamic_init.max_gravity_error),
+      d("dynamic_init.max_reprojection_rms_px", &o.dynamic_init.max_reprojection_rms_px),
+      d("dynamic_init.pixel_std_px", &o.dynamic_init.pixel_std_px),
+      d("dynamic_init.attitude_std_rad", &o.dynamic_init.attitude_std_rad),
+      d("dynamic_init.velocity_std_mps", &o.dynamic_init.velocity_std_mps),
   };
 }
 

@@ -85,6 +85,22 @@ std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
   if (f.max_starved_frames < 1) return fail("failure.max_starved_frames", "must be >= 1");
   if (f.starvation_min_observed < 0 || f.starvation_min_tracks < 0) return fail("failure.starvation_min_observed", "must be >= 0");
   if (!(o.static_init.window_s > 0.0)) return fail("static_init.window_s", "must be > 0");
+  if (auto problem = findDynamicInitProblem(o.dynamic_init)) return problem;
+  return std::nullopt;
+}
+
+std::optional<OptionProblem> findDynamicInitProblem(const DynamicInitOptions& d) {
+  auto fail = [](const std::string& key, const std::string& problem) {
+    return std::optional<OptionProblem>(OptionProblem{"dynamic_init." + key, problem});
+  };
+  if (!(d.window_s > 0.0)) return fail("window_s", "must be > 0");
+  if (d.min_frames < 3) return fail("min_frames", "must be >= 3");
+  if (d.min_features < 1) return fail("min_features", "must be >= 1");
+  if (d.min_observations < 2) return fail("min_observations", "must be >= 2");
+  for (double v : {d.max_gravity_error, d.max_reprojection_rms_px, d.pixel_std_px, d.attitude_std_rad, d.velocity_std_mps}) {
+    if (!(v > 0.0)) return fail("max_gravity_error", "every bound and std must be > 0");
+  }
+  if (!(d.min_disparity_px >= 0.0)) return fail("min_disparity_px", "must be >= 0");
   return std::nullopt;
 }
 

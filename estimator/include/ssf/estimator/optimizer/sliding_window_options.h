@@ -216,6 +216,8 @@ struct OptionProblem {
   std::string problem;
 };
 std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& options);
+/// The same for the dynamic start's options (key "dynamic_init.<name>").
+std::optional<OptionProblem> findDynamicInitProblem(const DynamicInitOptions& options);
 
 std::string toString(SlidingWindowMode mode);
 std::string toString(RobustLossKind kind);
