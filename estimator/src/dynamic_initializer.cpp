@@ -76,7 +76,6 @@ struct FeatureEquations {
   Matrix6 ss = Matrix6::Zero();
   Eigen::Vector3d bf = Eigen::Vector3d::Zero();
   Vector6 bs = Vector6::Zero();
-  int observations = 0;
 };
 
 /// Adds the two ray equations of observation xy in frame k: a . (P - p_Ck) = 0 for the
@@ -97,7 +96,6 @@ void addObservation(const Preintegrated& k, const SE3& T_B_C, const Eigen::Vecto
     eq.bf += a * rhs;
     eq.bs += s * rhs;
   }
-  ++eq.observations;
 }
 
 /// Minimizes g^T H g - 2 h^T g on |g| = norm: g = (H - mu I)^-1 h with mu below H's

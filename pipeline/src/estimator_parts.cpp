@@ -32,24 +32,30 @@ std::function<void(nlohmann::json&)> frontendStats(const std::shared_ptr<Tracker
   };
 }
 
+namespace {
+
+/// The request's start; nullopt when it leaves it to the estimator's config.
+std::optional<InitializationMode> requestedStart(const EstimatorRequest& request) {
+  if (request.initialization.empty()) return std::nullopt;
+  const std::optional<InitializationMode> mode = parseInitializationMode(request.initialization);
+  if (!mode) throw InputError("", 0, "initialization", "'" + request.initialization + "' is not static, dynamic or auto");
+  return mode;
+}
+
+}  // namespace
+
 void requireStaticStart(const EstimatorRequest& request) {
-  if (request.initialization.empty() || request.initialization == "static" || request.initialization == "auto") return;
-  if (request.initialization == "dynamic") {
+  if (requestedStart(request) == InitializationMode::kDynamic) {
     throw InputError("", 0, "initialization",
                      request.name + " has no dynamic start (msckf, msckf-learned, optimizer-classical and "
                                     "optimizer-full do); use static, auto or ground-truth");
   }
-  throw InputError("", 0, "initialization", "'" + request.initialization + "' is not static, dynamic or auto");
 }
 
 MsckfEstimatorOptions msckfOptionsFor(const EstimatorRequest& request, const RigCalibration& rig) {
   MsckfEstimatorOptions msckf = ssf::msckfOptionsFor(rig);
   if (!request.estimator_config.empty()) applyMsckfConfig(request.estimator_config, msckf);
-  if (!request.initialization.empty()) {
-    const std::optional<InitializationMode> mode = parseInitializationMode(request.initialization);
-    if (!mode) throw InputError("", 0, "initialization", "'" + request.initialization + "' is not static, dynamic or auto");
-    msckf.initialization = *mode;
-  }
+  if (const std::optional<InitializationMode> start = requestedStart(request)) msckf.initialization = *start;
   if (request.log) *request.log << "# effective MSCKF config\n" << msckfConfigYaml(msckf);
   return msckf;
 }
@@ -62,11 +68,7 @@ optimizer::SlidingWindowOptions slidingWindowOptionsFor(const EstimatorRequest& 
   if (!request.estimator_config.empty()) {
     options = optimizer::loadSlidingWindowOptions(request.estimator_config, options);
   }
-  if (!request.initialization.empty()) {
-    const std::optional<InitializationMode> start = parseInitializationMode(request.initialization);
-    if (!start) throw InputError("", 0, "initialization", "'" + request.initialization + "' is not static, dynamic or auto");
-    options.initialization = *start;
-  }
+  if (const std::optional<InitializationMode> start = requestedStart(request)) options.initialization = *start;
   options.mode = mode;
   options.name = request.name;
   if (request.log) *request.log << "# effective sliding-window config\n" << optimizer::toYaml(options);
