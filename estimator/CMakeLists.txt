@@ -54,6 +54,7 @@ ssf_add_library(NAME optimizer
     src/optimizer/sliding_window_learned_gate.cpp
     src/optimizer/sliding_window_problem.cpp
     src/optimizer/sliding_window_tracks.cpp
+    src/optimizer/sliding_window_zero_velocity.cpp
     src/optimizer/sliding_window_gating.cpp
     src/optimizer/sliding_window_health.cpp
     src/optimizer/sliding_window_marginalization.cpp

@@ -31,13 +31,16 @@ msckf:
   # ZeroVelocityOptions; the built-in defaults shown). A frame is still when the IMU
   # since the previous frame is consistent with rest (chi-square test on gyro - bias and
   # accel - bias - gravity, variances from imu_noise times imu_noise_multiplier plus the
-  # bias/attitude covariance) AND the median feature displacement from the last
-  # non-still frame is below max_disparity_px (the IMU alone cannot tell rest from
-  # constant velocity). A still frame gets v_W = 0 (and mean gyro = gyro bias) instead
-  # of a clone and a visual update; counted as the diagnostics' zero_velocity_frames.
+  # bias/attitude covariance) AND the median feature displacement from the previous
+  # frame is below max_disparity_px (the IMU alone cannot tell rest from constant
+  # velocity). A still frame gets v_W = 0 (and mean gyro = gyro bias) instead of a clone
+  # and a visual update; counted as the diagnostics' zero_velocity_frames. By default
+  # only at the start (until the first moving frame after each start): the grounded real
+  # MAV vibrates ~30x above its noise model, and an IMU vote that loose fires falsely in
+  # flight (simulated 20 s MAV, always on: 17 false still frames, ATE 0.3 -> 21 m).
   # zero_velocity:
-  #   enabled: false
-  #   imu_noise_multiplier: 1.0      # vibration at rest above the sensor noise
+  #   enabled: true
+  #   imu_noise_multiplier: 30.0     # vibration at rest above the sensor noise
   #   chi2_confidence: 0.99
   #   chi2_multiplier: 1.0           # 0: IMU vote off (image only)
   #   min_imu_samples: 3
@@ -46,5 +49,5 @@ msckf:
   #   max_speed_mps: 0.5             # never still above this estimated speed
   #   update_gyro_bias: false
   #   velocity_noise_multiplier: 1.0
-  #   only_at_start: false           # only until the first moving frame (config/estimators/msckf_zupt_start.yaml)
-  #   disparity_from_last_frame: false  # image vote against the previous frame, not the last moving one
+  #   only_at_start: true            # false: at every stop (set imu_noise_multiplier to the platform's vibration)
+  #   disparity_from_last_frame: true  # false: against the last moving frame (slow creep accumulates)

@@ -99,3 +99,26 @@ sliding_window:
     pixel_std_px: 1                # tracking noise for the start's own uncertainty
     attitude_std_rad: 0.03         # handed to the window; a start less sure is refused
     velocity_std_mps: 0.3
+  # Zero-velocity factors (estimator/include/ssf/estimator/zero_velocity_detector.h): a frame
+  # is still when the IMU since the previous frame passes a chi-square test for rest (gyro -
+  # bias, accel - bias - gravity; variances from imu_noise x imu_noise_multiplier plus the
+  # prior's bias/attitude stds) AND the median feature displacement is below
+  # max_disparity_px (the IMU alone cannot tell rest from constant velocity; the hybrid,
+  # without tracks, has the IMU vote only). A still frame gets v = 0 and "no motion since
+  # the previous frame" factors, and does not count towards visual starvation; counted as
+  # the diagnostics' zero_velocity_frames. Default: at the start only (until the first
+  # moving frame after each start), a vibration-tolerant IMU vote (the real MAV on the
+  # ground vibrates ~30x above its noise model) that would be unsafe in flight.
+  zero_velocity:
+    enabled: true
+    imu_noise_multiplier: 30.0     # vibration at rest above the sensor noise
+    chi2_confidence: 0.99
+    chi2_multiplier: 1.0           # 0: IMU vote off (image only)
+    min_imu_samples: 3
+    max_disparity_px: 1.0          # 0: image vote off (IMU only)
+    min_common_features: 10
+    max_speed_mps: 0.5             # never still above this estimated speed
+    update_gyro_bias: false        # also mean gyro = b_g at rest
+    velocity_noise_multiplier: 1.0
+    only_at_start: true            # false: at every stop (set imu_noise_multiplier to the platform's vibration)
+    disparity_from_last_frame: true  # image vote against the previous frame (a still real camera's tracks creep)

@@ -1,11 +1,32 @@
 #include "ssf/estimator/zero_velocity_detector.h"
 
 #include <algorithm>
+#include <cmath>
 #include <unordered_map>
 
 #include "ssf/estimator/msckf_chi_square.h"
 
 namespace ssf {
+
+ZeroVelocityOptions startOnlyZeroVelocity() {
+  ZeroVelocityOptions options;
+  options.enabled = true;
+  options.imu_noise_multiplier = 30.0;
+  options.only_at_start = true;
+  options.disparity_from_last_frame = true;
+  return options;
+}
+
+double zeroVelocityStdMps(const ImuNoise& noise, double interval_s, const ZeroVelocityOptions& options) {
+  return options.velocity_noise_multiplier * options.imu_noise_multiplier * noise.accel_noise_density *
+         std::sqrt(std::max(interval_s, 1e-3));
+}
+
+double zeroVelocityGyroStdRadps(const ImuNoise& noise, std::size_t samples, const ZeroVelocityOptions& options) {
+  // Std of the mean of n white samples at the nominal rate: density * sqrt(rate / n).
+  return options.imu_noise_multiplier * noise.gyro_noise_density *
+         std::sqrt(noise.rate_hz / static_cast<double>(std::max<std::size_t>(samples, 1)));
+}
 
 ImuStillnessTest imuStillnessTest(const std::vector<ImuSample>& samples, const ImuState& state, const ImuNoise& noise,
                                   const Eigen::Vector3d& bias_attitude_var, const ZeroVelocityOptions& options) {

@@ -15,8 +15,7 @@ bool zeroVelocityUpdate(MsckfState& state, const std::vector<ImuSample>& samples
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(rows, state.dim());
   Eigen::VectorXd r(rows);
   Eigen::VectorXd R_diag(rows);
-  const double m = options.imu_noise_multiplier;
-  const double v_std = options.velocity_noise_multiplier * m * noise.accel_noise_density * std::sqrt(std::max(interval_s, 1e-3));
+  const double v_std = zeroVelocityStdMps(noise, interval_s, options);
   H.block<3, 3>(0, I::kVelocity).setIdentity();
   r.head<3>() = -state.imu.v_W;  // z - h(x) with z = 0
   R_diag.head<3>().setConstant(v_std * v_std);
@@ -24,8 +23,7 @@ bool zeroVelocityUpdate(MsckfState& state, const std::vector<ImuSample>& samples
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const ImuSample& s : samples) mean += s.gyro;
     mean /= static_cast<double>(samples.size());
-    // Std of the mean of n white samples at the nominal rate: density * sqrt(rate / n).
-    const double g_std = m * noise.gyro_noise_density * std::sqrt(noise.rate_hz / static_cast<double>(samples.size()));
+    const double g_std = zeroVelocityGyroStdRadps(noise, samples.size(), options);
     H.block<3, 3>(3, I::kGyroBias).setIdentity();
     r.tail<3>() = mean - state.imu.gyro_bias;
     R_diag.tail<3>().setConstant(g_std * g_std);

@@ -140,6 +140,13 @@ ssf_add_gtest(NAME estimator_msckf_zero_velocity_test
   LINK ssf::estimator
   LABELS estimator integration)
 
+# The sliding window's zero-velocity factors: a still platform held at rest, the gyro bias
+# at rest, a still camera that is no divergence, and a moving run it never fires on.
+ssf_add_gtest(NAME estimator_sliding_window_zero_velocity_test
+  SOURCES sliding_window_zero_velocity_test.cpp
+  LINK ssf::optimizer
+  LABELS estimator integration)
+
 # The MSCKF's YAML section (estimator/include/ssf/estimator/msckf_config.h).
 ssf_add_gtest(NAME estimator_msckf_config_test
   SOURCES msckf_config_test.cpp

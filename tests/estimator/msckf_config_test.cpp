@@ -46,11 +46,11 @@ TEST(MsckfConfig, AppliesNestedKeysAndKeepsTheRest) {
   const MsckfEstimatorOptions defaults;
   applyMsckfConfig(writeYaml("good", "sliding_window: {window_size: 3}  # another estimator's section\n"
                                      "msckf:\n  max_clones: 15\n  triangulation: {max_depth_m: 40.5}\n"
-                                     "  zero_velocity: {enabled: true}\n  static_init: {window_s: 0.5}\n"),
+                                     "  zero_velocity: {enabled: false}\n  static_init: {window_s: 0.5}\n"),
                    options);
   EXPECT_EQ(options.filter.max_clones, 15);
   EXPECT_DOUBLE_EQ(options.filter.triangulation.max_depth_m, 40.5);
-  EXPECT_TRUE(options.filter.zero_velocity.enabled);
+  EXPECT_FALSE(options.filter.zero_velocity.enabled);   // on by default
   EXPECT_DOUBLE_EQ(options.static_init.window_s, 0.5);
   EXPECT_DOUBLE_EQ(options.filter.pixel_noise_px, defaults.filter.pixel_noise_px);
   EXPECT_EQ(options.filter.min_track_length, defaults.filter.min_track_length);

@@ -1,52 +1,15 @@
 // Zero-velocity detection and update in the MSCKF (zero_velocity_detector.h).
 #include <gtest/gtest.h>
 
-#include <random>
 #include <vector>
 
 #include "msckf_sim_run.h"
+#include "still_sequence.h"
 #include "ssf/estimator/msckf_filter.h"
 #include "ssf/estimator/zero_velocity_detector.h"
 
 namespace ssf {
 namespace {
-
-// A platform at rest (tilted, biased IMU with white noise) and a static camera seeing
-// fixed landmarks with pixel noise.
-struct StillSequence {
-  std::vector<ImuSample> imu;
-  std::vector<std::pair<TimestampNs, FrameObservations>> frames;
-  ImuState truth;
-};
-
-StillSequence makeStillSequence(double duration_s, const ImuNoise& noise, double pixel_noise_px, double focal_px) {
-  StillSequence seq;
-  seq.truth.q_W_B = Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d(1.0, 2.0, 0.0).normalized()));
-  seq.truth.p_W_B = Eigen::Vector3d(1.0, -2.0, 0.5);
-  const Eigen::Vector3d bg(0.002, -0.001, 0.0015), ba(0.01, -0.02, 0.015);
-  std::mt19937_64 rng(42);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  auto noise3 = [&](double s) { return Eigen::Vector3d(s * normal(rng), s * normal(rng), s * normal(rng)); };
-  const double dt = 1.0 / noise.rate_hz;
-  const Eigen::Vector3d f_B = seq.truth.q_W_B.conjugate() * (-kGravityW);
-  for (int k = 0; k * dt <= duration_s + 0.1; ++k) {
-    seq.imu.push_back({secondsToNs(k * dt), bg + noise3(noise.gyroNoiseStd(dt)), f_B + ba + noise3(noise.accelNoiseStd(dt))});
-  }
-  std::uniform_real_distribution<double> lateral(-0.6, 0.6), depth(3.0, 8.0);
-  std::vector<Eigen::Vector3d> points_C;  // the camera is the body here (T_B_C = identity)
-  for (int i = 0; i < 60; ++i) points_C.emplace_back(lateral(rng), lateral(rng), 1.0);
-  for (Eigen::Vector3d& p : points_C) p *= depth(rng);
-  const double px_std = pixel_noise_px / focal_px;
-  for (int f = 1; f * 0.05 <= duration_s; ++f) {
-    FrameObservations obs;
-    for (std::size_t i = 0; i < points_C.size(); ++i) {
-      const Eigen::Vector2d xy = points_C[i].head<2>() / points_C[i].z();
-      obs.push_back({i, xy + Eigen::Vector2d(px_std * normal(rng), px_std * normal(rng))});
-    }
-    seq.frames.emplace_back(secondsToNs(f * 0.05), std::move(obs));
-  }
-  return seq;
-}
 
 struct StillRun {
   double max_position_change_m = 0.0;
@@ -59,9 +22,10 @@ struct StillRun {
 
 StillRun runStill(bool zupt, bool gyro_bias_update = false) {
   MsckfOptions options;
+  options.zero_velocity = ZeroVelocityOptions{};   // the sensor's noise: this IMU does not vibrate
   options.zero_velocity.enabled = zupt;
   options.zero_velocity.update_gyro_bias = gyro_bias_update;
-  const StillSequence seq = makeStillSequence(10.0, options.imu_noise, 0.3, options.focal_length_px);
+  const test::StillSequence seq = test::makeStillSequence(10.0, options.imu_noise, 0.3, options.focal_length_px);
   MsckfFilter filter(options);
   filter.initialize(seq.truth);  // biases unknown (zero), within the initial std
   StillRun run;
@@ -171,7 +135,9 @@ TEST(MsckfZeroVelocity, NeverFiresOnAMovingPlatform) {
   sim_options.duration_s = 20.0;
   const test::FeatureSimulation sim(sim_options);
   MsckfOptions options = test::simulationFilterOptions(sim);
+  options.zero_velocity.enabled = false;
   const test::SimRunResult plain = test::runMsckfOnSimulation(sim, options, 3);
+  options.zero_velocity = ZeroVelocityOptions{};
   options.zero_velocity.enabled = true;
   MsckfFilter filter(options);
   const test::SimRunResult with_zupt = test::runMsckfOnSimulation(sim, options, 3, &filter);

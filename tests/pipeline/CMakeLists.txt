@@ -11,3 +11,9 @@ ssf_add_gtest(NAME pipeline_ground_truth_state_test
   SOURCES ground_truth_state_test.cpp
   LINK ssf::pipeline
   LABELS pipeline unit)
+
+# The real V1_01 excerpt at rest, static start, default options (zero-velocity updates).
+ssf_add_gtest(NAME pipeline_still_start_real_data_test
+  SOURCES still_start_real_data_test.cpp
+  LINK ssf::pipeline ssf::datasets
+  LABELS pipeline real_data)

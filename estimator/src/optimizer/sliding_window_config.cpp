@@ -140,6 +140,18 @@ std::vector<Field> fields(SlidingWindowOptions& o) {
       d("dynamic_init.pixel_std_px", &o.dynamic_init.pixel_std_px),
       d("dynamic_init.attitude_std_rad", &o.dynamic_init.attitude_std_rad),
       d("dynamic_init.velocity_std_mps", &o.dynamic_init.velocity_std_mps),
+      b("zero_velocity.enabled", &o.zero_velocity.enabled),
+      d("zero_velocity.imu_noise_multiplier", &o.zero_velocity.imu_noise_multiplier),
+      d("zero_velocity.chi2_confidence", &o.zero_velocity.chi2_confidence),
+      d("zero_velocity.chi2_multiplier", &o.zero_velocity.chi2_multiplier),
+      i("zero_velocity.min_imu_samples", &o.zero_velocity.min_imu_samples),
+      d("zero_velocity.max_disparity_px", &o.zero_velocity.max_disparity_px),
+      i("zero_velocity.min_common_features", &o.zero_velocity.min_common_features),
+      d("zero_velocity.max_speed_mps", &o.zero_velocity.max_speed_mps),
+      b("zero_velocity.update_gyro_bias", &o.zero_velocity.update_gyro_bias),
+      d("zero_velocity.velocity_noise_multiplier", &o.zero_velocity.velocity_noise_multiplier),
+      b("zero_velocity.only_at_start", &o.zero_velocity.only_at_start),
+      b("zero_velocity.disparity_from_last_frame", &o.zero_velocity.disparity_from_last_frame),
   };
 }
 

@@ -19,6 +19,7 @@ EstimatorDiagnostics SlidingWindowEstimator::diagnostics() const {
   d.counters["marginalization_fallbacks"] = static_cast<double>(stats_.marginalization_fallbacks);
   d.counters["repropagations"] = static_cast<double>(stats_.repropagations);
   d.counters["frames_skipped"] = static_cast<double>(stats_.frames_skipped);
+  if (options_.zero_velocity.enabled) d.counters["zero_velocity_frames"] = static_cast<double>(stats_.zero_velocity_frames);
   d.counters["gated_tracks"] = static_cast<double>(stats_.gated_tracks);
   d.counters["gated_frames"] = static_cast<double>(stats_.gated_frames);
   d.counters["gated_imu_windows"] = static_cast<double>(stats_.gated_imu);

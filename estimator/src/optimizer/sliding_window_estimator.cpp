@@ -30,7 +30,8 @@ SlidingWindowEstimator::SlidingWindowEstimator(SlidingWindowOptions options, std
     : options_(std::move(options)),
       learned_(std::move(learned)),
       frontend_(std::move(frontend)),
-      pose_manifold_(std::make_unique<PoseManifold>()) {
+      pose_manifold_(std::make_unique<PoseManifold>()),
+      zero_velocity_(options_.zero_velocity) {
   validate(options_);
   imu_gate_chi2_ = options_.imu_gate_confidence > 0.0 ? chiSquareQuantile(options_.imu_gate_confidence, kImuErrorDim) : 0.0;
   learned_loss_ = makeLossFunction(options_.learned.loss);
@@ -120,6 +121,9 @@ void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
   if (learned_valid) attachLearned(prev, *next, *frame.learned);
   const std::optional<std::string> divergence = learnedDivergence();
   const bool finite_prediction = finiteState(*next);
+  if (options_.zero_velocity.enabled && !frame.image_missing && finite_prediction) {
+    next->still = stillSince(prev, *next, frame.observations);
+  }
   addObservations(*next, frame.observations);
   window_.push_back(std::move(next));
   if (!finite_prediction) {
@@ -182,6 +186,7 @@ void SlidingWindowEstimator::startWindow(const ImuState& state, const PendingFra
   tracks_.clear();
   prior_.reset();
   starved_frames_ = 0;
+  zero_velocity_.reset();
   std::unique_ptr<WindowFrame> first = newFrame(frame, frame.t_cam_ns + secondsToNs(options_.time_offset_s));
   first->setPose(state.pose());
   first->v() = state.v_W;

@@ -46,8 +46,12 @@ std::optional<std::string> SlidingWindowEstimator::checkSolve(const SolveResult&
 std::optional<std::string> SlidingWindowEstimator::visualStarvation(const SolveResult& result,
                                                                     std::size_t observed_features) {
   const FailureDetectionOptions& f = options_.failure;
-  const bool starved = static_cast<int>(observed_features) >= f.starvation_min_observed &&
-                       static_cast<int>(result.features) < f.starvation_min_tracks;
+  // A still or barely moving camera gives its tracks no parallax: they cannot triangulate,
+  // which says nothing against the state. Starved means few tracks in the solve while
+  // tracks that had parallax failed to triangulate or to project.
+  const bool starved = !window_.back()->still && static_cast<int>(observed_features) >= f.starvation_min_observed &&
+                       static_cast<int>(result.features) < f.starvation_min_tracks &&
+                       static_cast<int>(result.unexplained) >= f.starvation_min_tracks;
   if (!starved) {
     starved_frames_ = 0;
   } else if (starved_frames_++ == 0) {

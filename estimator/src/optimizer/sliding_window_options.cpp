@@ -86,6 +86,21 @@ std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
   if (f.starvation_min_observed < 0 || f.starvation_min_tracks < 0) return fail("failure.starvation_min_observed", "must be >= 0");
   if (!(o.static_init.window_s > 0.0)) return fail("static_init.window_s", "must be > 0");
   if (auto problem = findDynamicInitProblem(o.dynamic_init)) return problem;
+  return findZeroVelocityProblem(o.zero_velocity);
+}
+
+std::optional<OptionProblem> findZeroVelocityProblem(const ZeroVelocityOptions& z) {
+  auto fail = [](const std::string& key, const std::string& problem) {
+    return std::optional<OptionProblem>(OptionProblem{"zero_velocity." + key, problem});
+  };
+  if (!(z.imu_noise_multiplier > 0.0)) return fail("imu_noise_multiplier", "must be > 0");
+  if (!(z.chi2_confidence >= 0.5 && z.chi2_confidence < 1.0)) return fail("chi2_confidence", "must be in [0.5, 1)");
+  if (!(z.chi2_multiplier >= 0.0)) return fail("chi2_multiplier", "must be >= 0");
+  if (z.min_imu_samples < 1) return fail("min_imu_samples", "must be >= 1");
+  if (!(z.max_disparity_px >= 0.0)) return fail("max_disparity_px", "must be >= 0");
+  if (z.min_common_features < 1) return fail("min_common_features", "must be >= 1");
+  if (!(z.max_speed_mps >= 0.0)) return fail("max_speed_mps", "must be >= 0");
+  if (!(z.velocity_noise_multiplier > 0.0)) return fail("velocity_noise_multiplier", "must be > 0");
   return std::nullopt;
 }
 

@@ -73,7 +73,8 @@ SlidingWindowEstimator::SolveResult SlidingWindowEstimator::solve(WindowResidual
   addStateBlocks(builder);
   addPriors(builder);
   for (std::size_t k = 1; k < window_.size(); ++k) addPairFactors(builder, *window_[k - 1], *window_[k]);
-  const std::size_t features = usesVisual() ? addVisualFactors(builder) : 0;
+  const VisualFactorsAdded visual = usesVisual() ? addVisualFactors(builder) : VisualFactorsAdded{};
+  const std::size_t features = visual.tracks;
 
   ceres::Solver::Summary summary;
   ceres::Solve(solverOptions(options_.solver, features), &builder.problem(), &summary);
@@ -84,7 +85,7 @@ SlidingWindowEstimator::SolveResult SlidingWindowEstimator::solve(WindowResidual
   if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost)) {
     throw std::runtime_error("solver failure: " + summary.message);
   }
-  return {summary.final_cost, summary.num_residuals, features};
+  return {summary.final_cost, summary.num_residuals, features, visual.low_parallax, visual.unexplained};
 }
 
 void SlidingWindowEstimator::addStateBlocks(ProblemBuilder& builder) {
@@ -117,6 +118,7 @@ void SlidingWindowEstimator::addPairFactors(ProblemBuilder& builder, WindowFrame
   builder.add(frame.imu_factor.get(), frame.imu_loss.get(),
               {prev.pose.data(), prev.speed_bias.data(), frame.pose.data(), frame.speed_bias.data()});
   if (frame.learned) addLearnedFactor(builder, prev, frame);
+  if (frame.still) addZeroVelocityFactors(builder, prev, frame);
   if (usesLearnedBias()) {
     builder.addOwned(
         GaussMarkovFactor::fromCorrelationTime(options_.learned.translation_bias_correlation_frames, biasStd(frame)),

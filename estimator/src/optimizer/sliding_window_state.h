@@ -38,6 +38,9 @@ struct WindowFrame {
   std::unique_ptr<ceres::LossFunction> imu_loss;    ///< the information scale of a bridged IMU hole; else null
   bool imu_gap = false;
   bool imu_gated = false;   ///< the IMU factor failed its chi-square test (imu_loss scales it down)
+  bool still = false;       ///< at rest since the previous frame (zero-velocity factors)
+  Eigen::Vector3d still_mean_gyro = Eigen::Vector3d::Zero();   ///< mean gyro reading over that rest
+  std::size_t still_samples = 0;                               ///< IMU samples in it
   std::optional<RelativePoseMeasurement> learned;   ///< T_{B(prev) B(this)}
   std::optional<Eigen::Vector3d> learned_rotation_floor;   ///< [rad²] from the gyro check; nullopt: none yet
   Eigen::Vector3d p_predicted = Eigen::Vector3d::Zero();   ///< IMU prediction of the position, before the solve

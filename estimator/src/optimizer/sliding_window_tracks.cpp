@@ -54,19 +54,19 @@ TrackReprojection SlidingWindowEstimator::trackReprojection() const {
   return TrackReprojection(window_, options_.T_B_C, options_.visual.pixel_noise_px / options_.visual.focal_length_px);
 }
 
-bool SlidingWindowEstimator::triangulateTrack(WindowTrack& track) {
+TriangulationStatus SlidingWindowEstimator::triangulateTrack(WindowTrack& track) {
   std::vector<CameraObservation> views;
   views.reserve(track.observations.size());
   for (const auto& [frame_id, xy] : track.observations) {
     views.push_back({windowFrame(window_, frame_id).T_W_B() * options_.T_B_C, xy});
   }
   const TriangulationResult result = triangulate(views, options_.visual.triangulation);
-  if (!result.ok()) return false;
+  if (!result.ok()) return result.status;
   const Eigen::Vector3d p_Ca = views.front().T_W_C.inverse() * result.p_W;
-  if (!(p_Ca.z() > options_.visual.triangulation.min_depth_m)) return false;
+  if (!(p_Ca.z() > options_.visual.triangulation.min_depth_m)) return TriangulationStatus::kBadDepth;
   track.inverse_depth = 1.0 / p_Ca.z();
   track.has_depth = true;
-  return true;
+  return TriangulationStatus::kOk;
 }
 
 std::vector<std::uint64_t> SlidingWindowEstimator::trackCandidates() const {
@@ -85,14 +85,19 @@ std::vector<std::uint64_t> SlidingWindowEstimator::trackCandidates() const {
   return ids;
 }
 
-std::size_t SlidingWindowEstimator::addVisualFactors(ProblemBuilder& builder) {
+SlidingWindowEstimator::VisualFactorsAdded SlidingWindowEstimator::addVisualFactors(ProblemBuilder& builder) {
   for (auto& [id, track] : tracks_) track.in_problem = false;
   const TrackReprojection reprojection = trackReprojection();
-  std::size_t features = 0;
+  VisualFactorsAdded added;
   for (std::uint64_t id : trackCandidates()) {
-    if (static_cast<int>(features) >= options_.visual.max_features) break;
+    if (static_cast<int>(added.tracks) >= options_.visual.max_features) break;
     WindowTrack& track = tracks_.at(id);
-    if (!track.has_depth && !triangulateTrack(track)) continue;
+    if (!track.has_depth) {
+      const TriangulationStatus status = triangulateTrack(track);
+      if (status == TriangulationStatus::kIllConditioned) ++added.low_parallax;
+      if (status != TriangulationStatus::kOk && status != TriangulationStatus::kIllConditioned) ++added.unexplained;
+      if (status != TriangulationStatus::kOk) continue;
+    }
     // Every view must be valid at the start (in front of its camera): one invalid residual
     // at the initial point would fail the whole solve.
     bool valid = true;
@@ -101,16 +106,17 @@ std::size_t SlidingWindowEstimator::addVisualFactors(ProblemBuilder& builder) {
       valid = r && r->allFinite();
     }
     if (!valid) {
+      ++added.unexplained;
       track.has_depth = false;   // re-triangulated at the next solve
       continue;
     }
     track.in_problem = true;
-    ++features;
+    ++added.tracks;
     for (std::size_t o = 1; o < track.observations.size(); ++o) {
       builder.addOwned(reprojection.factor(track, o), visual_loss_.get(), reprojection.blocks(track, o), id, true);
     }
   }
-  return features;
+  return added;
 }
 
 void SlidingWindowEstimator::rejectOutlierTracks() {

@@ -114,7 +114,8 @@ struct MsckfOptions {
   MsckfRelativePoseOptions relative_pose;  ///< used only when relative-pose measurements are fed (msckf-learned)
   /// Zero-velocity updates at rest (zero_velocity_detector.h): a still frame gets
   /// v_W = 0 (and a gyro-bias measurement) instead of a clone and a visual update.
-  ZeroVelocityOptions zero_velocity;
+  /// Default: at the start only (startOnlyZeroVelocity).
+  ZeroVelocityOptions zero_velocity = startOnlyZeroVelocity();
 
   double normalizedNoise() const { return pixel_noise_px / focal_length_px; }  ///< [normalized units]
 };

@@ -48,6 +48,21 @@ struct ZeroVelocityOptions {
   bool disparity_from_last_frame = false;
 };
 
+/// The estimators' default (MsckfOptions, SlidingWindowOptions): on, until the first frame
+/// found moving after each (re)initialization, with the IMU vote loose enough for a
+/// vibrating platform on the ground (the real V1_01 excerpt at rest: IMU statistic ~30x
+/// its threshold at the sensor's noise, ~0.4x at multiplier 30) and the image vote against
+/// the previous frame (the tracks of a still real camera creep and re-anchor). So loose an
+/// IMU vote is unsafe in flight, hence only at the start.
+ZeroVelocityOptions startOnlyZeroVelocity();
+
+/// Std of the velocity measurement v_W = 0 over a frame interval: the velocity the
+/// (inflated) accelerometer white noise integrates to over it. [m/s]
+double zeroVelocityStdMps(const ImuNoise& noise, double interval_s, const ZeroVelocityOptions& options);
+
+/// Std of the mean of `samples` gyro readings at the nominal rate (the gyro-bias measurement). [rad/s]
+double zeroVelocityGyroStdRadps(const ImuNoise& noise, std::size_t samples, const ZeroVelocityOptions& options);
+
 /// Outcome of the IMU vote.
 struct ImuStillnessTest {
   bool passed = false;

@@ -114,6 +114,11 @@ class SlidingWindowEstimator final : public Estimator {
     double final_cost = 0.0;
     int residual_dims = 0;
     std::size_t features = 0;   ///< tracks in the problem
+    /// Candidate tracks left out because their rays are near parallel (no parallax yet):
+    /// not evidence against the state, unlike tracks that fail to triangulate otherwise.
+    std::size_t low_parallax = 0;
+    /// Candidates with parallax that the state cannot explain (failed triangulation or views).
+    std::size_t unexplained = 0;
   };
 
   // Frame flow and window start (sliding_window_estimator.cpp).
@@ -192,14 +197,26 @@ class SlidingWindowEstimator final : public Estimator {
   void addPairFactors(ProblemBuilder& builder, WindowFrame& prev, WindowFrame& frame);
   void addLearnedFactor(ProblemBuilder& builder, WindowFrame& prev, WindowFrame& frame);
 
+  // Zero-velocity factors (sliding_window_zero_velocity.cpp).
+  /// Whether the platform was still from prev to next (the detector's two votes); a still
+  /// `next` keeps its mean gyro reading for the bias factor.
+  bool stillSince(const WindowFrame& prev, WindowFrame& next, const FrameObservations& observations);
+  /// v = 0 on `frame`, no motion from prev to it, and (update_gyro_bias) mean gyro = b_g.
+  void addZeroVelocityFactors(ProblemBuilder& builder, WindowFrame& prev, WindowFrame& frame);
+
   // Visual tracks (sliding_window_tracks.cpp).
   void addObservations(const WindowFrame& frame, const FrameObservations& observations);
   TrackReprojection trackReprojection() const;
-  bool triangulateTrack(WindowTrack& track);
+  TriangulationStatus triangulateTrack(WindowTrack& track);
   /// Tracks long enough for the problem, longest first.
   std::vector<std::uint64_t> trackCandidates() const;
-  /// Adds the candidates' reprojection factors up to the budget; returns the tracks added.
-  std::size_t addVisualFactors(ProblemBuilder& builder);
+  struct VisualFactorsAdded {
+    std::size_t tracks = 0;
+    std::size_t low_parallax = 0;   ///< candidates whose triangulation was ill-conditioned
+    std::size_t unexplained = 0;    ///< candidates with parallax that failed to triangulate or to project
+  };
+  /// Adds the candidates' reprojection factors up to the budget.
+  VisualFactorsAdded addVisualFactors(ProblemBuilder& builder);
   void rejectOutlierTracks();
 
   // Gating after a first solve (sliding_window_gating.cpp).
@@ -253,6 +270,7 @@ class SlidingWindowEstimator final : public Estimator {
   std::optional<ImuState> last_good_;
   std::optional<ImuState> good_before_starvation_;  ///< last_good_ when the current starvation run began
   int starved_frames_ = 0;                           ///< current run of visually starved frames
+  ZeroVelocityDetector zero_velocity_;
   std::vector<RelativePoseMeasurement> learned_log_;
   std::unique_ptr<LearnedRotationConsistency> rotation_consistency_;   ///< null when disabled
   std::unique_ptr<LearnedTranslationWhiteness> translation_whiteness_;   ///< null when disabled
@@ -270,7 +288,7 @@ class SlidingWindowEstimator final : public Estimator {
   struct Stats {
     std::size_t solves = 0, iterations = 0, features = 0, learned_factors = 0, imu_gaps = 0;
     std::size_t imu_dropped = 0, outlier_tracks = 0, marginalizations = 0, marginalization_fallbacks = 0;
-    std::size_t repropagations = 0, frames_skipped = 0;
+    std::size_t repropagations = 0, frames_skipped = 0, zero_velocity_frames = 0;
     std::size_t gated_tracks = 0, gated_frames = 0, gated_imu = 0, resolves = 0;
     std::size_t rotation_floored = 0;      ///< learned factors whose rotation variance the gyro check raised
     std::size_t learned_rejected = 0;      ///< learned measurements left out as gross outliers

@@ -14,6 +14,7 @@
 #include "ssf/estimator/initialization_mode.h"
 #include "ssf/estimator/static_initializer.h"
 #include "ssf/estimator/triangulation.h"
+#include "ssf/estimator/zero_velocity_detector.h"
 
 namespace ssf::optimizer {
 
@@ -153,7 +154,9 @@ struct FailureDetectionOptions {
   double max_mean_chi2 = 100.0;           ///< 2·(final cost) / residual dimensions of the solve; ~1 when consistent [-]
   /// Visual-inertial divergence: this many consecutive frames that observed at least
   /// `starvation_min_observed` features but kept fewer than `starvation_min_tracks` in the
-  /// solve after gating (the state no longer explains the images) [-].
+  /// solve after gating while at least as many tracks with parallax failed to triangulate
+  /// or to project (the state no longer explains the images; tracks without parallax, as
+  /// at rest, and still frames do not count) [-].
   int max_starved_frames = 20;
   /// Hybrid divergence: at least `learned_divergence_rejections` of the learned measurements
   /// of the last this many frames failed the outlier test (LearnedResidualOptions::
@@ -206,6 +209,10 @@ struct SlidingWindowOptions {
   InitializationMode initialization = InitializationMode::kStatic;
   StaticInitOptions static_init;       ///< static and auto
   DynamicInitOptions dynamic_init;     ///< dynamic and auto
+  /// Zero-velocity factors at rest (zero_velocity_detector.h): a still frame gets v = 0 and
+  /// "no motion since the previous frame" factors (and, with update_gyro_bias, mean gyro =
+  /// b_g), and does not count towards visual starvation. Default: at the start only.
+  ZeroVelocityOptions zero_velocity = startOnlyZeroVelocity();
 
   double marginalization_eigenvalue_epsilon = 1e-8;  ///< relative; see marginalization.h [-]
 };
@@ -216,6 +223,8 @@ struct OptionProblem {
   std::string problem;
 };
 std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& options);
+/// The same for the zero-velocity options (key "zero_velocity.<name>").
+std::optional<OptionProblem> findZeroVelocityProblem(const ZeroVelocityOptions& options);
 /// The same for the dynamic start's options (key "dynamic_init.<name>").
 std::optional<OptionProblem> findDynamicInitProblem(const DynamicInitOptions& options);
 
