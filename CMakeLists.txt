@@ -35,6 +35,7 @@ add_subdirectory(report)
 add_subdirectory(frontends)
 add_subdirectory(learned)
 add_subdirectory(pipeline)
+add_subdirectory(experiment)
 add_subdirectory(tools)
 
 if(SSF_BUILD_TESTS)

@@ -11,18 +11,12 @@ add_executable(ssf
   ssf/command_run.cpp
   ssf/command_masks.cpp
 )
-# ssf run / ssf compare: the shared run pipeline and the comparison (one concern per file).
+# ssf compare: a shell over ssf::experiment (experiment/), which also holds the run
+# pipeline `ssf run` uses.
 target_sources(ssf PRIVATE
-  ssf/run_pipeline.cpp
-  ssf/texture_check.cpp
   ssf/command_compare.cpp
-  ssf/compare_experiment.cpp
-  ssf/compare_hash.cpp
-  ssf/compare_shard.cpp
-  ssf/compare_datasets.cpp
-  ssf/compare_runs.cpp
-  ssf/compare_scoring.cpp
-  ssf/compare_baselines.cpp
+  ssf/compare_console.cpp
+  ssf/compare_source.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_experiment.cpp)
 # config/experiments/default.yaml compiled in (regenerated when the file changes).
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/default_experiment.cpp
@@ -31,12 +25,11 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/default_experiment.cpp
           -P ${CMAKE_CURRENT_SOURCE_DIR}/ssf/embed_text.cmake
   DEPENDS ${PROJECT_SOURCE_DIR}/config/experiments/default.yaml ${CMAKE_CURRENT_SOURCE_DIR}/ssf/embed_text.cmake
   COMMENT "Embedding the default experiment")
-target_link_libraries(ssf PRIVATE yaml-cpp)
 target_link_libraries(ssf PRIVATE ssf::datasets CLI11::CLI11 nlohmann_json::nlohmann_json ssf_warnings)
 target_link_libraries(ssf PRIVATE ssf::evaluation ssf::report ssf::degradations)
 target_link_libraries(ssf PRIVATE ssf::simulator)
 target_link_libraries(ssf PRIVATE ssf::estimator ssf::frontends)
-target_link_libraries(ssf PRIVATE ssf::optimizer ssf::pipeline)
+target_link_libraries(ssf PRIVATE ssf::optimizer ssf::pipeline ssf::experiment)
 # Where `ssf simulate` finds config/simulator/<profile>.yaml unless $SSF_CONFIG_DIR says otherwise.
 set_source_files_properties(ssf/command_simulate.cpp PROPERTIES
   COMPILE_DEFINITIONS SSF_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

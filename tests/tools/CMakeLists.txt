@@ -55,19 +55,3 @@ set_tests_properties(tools_compare_quick PROPERTIES FIXTURES_SETUP ssf_compare_q
 set_tests_properties(tools_compare_rerun tools_compare_shard tools_compare_screenshot PROPERTIES FIXTURES_REQUIRED ssf_compare_quick)
 # The screenshot reads what the rerun rewrites (atomically); keep them apart anyway.
 set_tests_properties(tools_compare_screenshot PROPERTIES DEPENDS tools_compare_rerun)
-
-# Experiment YAML parsing, the cache's stable hash and --shard K/N (tools/ssf/compare_*.h).
-ssf_add_gtest(NAME tools_compare_experiment_test
-  SOURCES compare_experiment_test.cpp ${PROJECT_SOURCE_DIR}/tools/ssf/compare_experiment.cpp
-          ${PROJECT_SOURCE_DIR}/tools/ssf/compare_hash.cpp ${PROJECT_SOURCE_DIR}/tools/ssf/compare_shard.cpp
-  LINK ssf::degradations ssf::evaluation ssf::datasets ssf::pipeline yaml-cpp
-  LABELS tools compare)
-target_include_directories(tools_compare_experiment_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/ssf)
-
-# config/experiments/learned_test.yaml: parses, held-out worlds, the paper's test splits.
-ssf_add_gtest(NAME tools_learned_test_experiment_test
-  SOURCES learned_test_experiment_test.cpp ${PROJECT_SOURCE_DIR}/tools/ssf/compare_experiment.cpp
-          ${PROJECT_SOURCE_DIR}/tools/ssf/compare_hash.cpp
-  LINK ssf::degradations ssf::evaluation ssf::datasets ssf::pipeline yaml-cpp
-  LABELS tools compare)
-target_include_directories(tools_learned_test_experiment_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/ssf)

@@ -3,7 +3,7 @@
 // converted: CLI11 alone turns "--seed -1" and "--seed 99999999999999999999" into
 // 18446744073709551615 and lets "inf" and "nan" through its ranges. A refusal names
 // the option and the reason, and main() exits 2 before any work starts. Bounds are
-// those of the experiment YAML (tools/ssf/compare_experiment.cpp) where it has one.
+// those of the experiment YAML (experiment/src/dataset_yaml.cpp) where it has one.
 #include <cstdint>
 #include <limits>
 #include <string>

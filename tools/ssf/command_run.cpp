@@ -19,7 +19,6 @@
 
 #include "cli_values.h"
 #include "commands.h"
-#include "run_pipeline.h"
 #include "progress.h"
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/datasets/dataset.h"
@@ -27,9 +26,14 @@
 #include "ssf/datasets/trajectory.h"
 #include "ssf/degradations/degradation_config.h"
 #include "ssf/estimator/input_error.h"
+#include "ssf/experiment/run_pipeline.h"
 
 namespace ssf::cli {
 namespace {
+
+using experiment::DiagnosticsSources;
+using experiment::PipelineRequest;
+using experiment::PipelineResult;
 
 struct RunOptions {
   std::string estimator;                ///< msckf | imu-dead-reckoning
@@ -111,14 +115,14 @@ int runRun(const RunOptions& options) {
   if (from_ground_truth) std::cout << "NOTE: initialized from ground truth (benchmarking mode)\n";
   ProgressPrinter progress("run " + options.estimator);
   request.progress = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
-  const PipelineResult pipeline = runPipeline(sequence, request);
+  const PipelineResult pipeline = experiment::runPipeline(sequence, request);
   const RunResult& result = pipeline.run;
   const BuiltEstimator& bundle = pipeline.bundle;
 
   DiagnosticsSources sources;
   sources.dataset = options.dataset;
   sources.degradation_source = options.degrade_config.empty() ? "preset " + options.degrade_preset : options.degrade_config;
-  const nlohmann::json diagnostics = runDiagnosticsJson(request, sources, sequence, pipeline);
+  const nlohmann::json diagnostics = experiment::runDiagnosticsJson(request, sources, sequence, pipeline);
   if (!options.diagnostics.empty()) {
     writeFileAtomically(options.diagnostics, [&](std::ostream& out) { out << diagnostics.dump(2) << "\n"; });
   }

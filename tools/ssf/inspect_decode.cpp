@@ -2,7 +2,7 @@
 
 #include "ssf/datasets/image_view.h"
 #include "ssf/estimator/input_error.h"
-#include "texture_check.h"
+#include "ssf/experiment/texture_check.h"
 
 namespace ssf::cli {
 
@@ -14,7 +14,7 @@ DecodeReport decodeAllImages(const Sequence& sequence, const std::function<void(
     for (std::size_t i = 0; i < camera.frames.size(); ++i) {
       try {
         // loadImage refuses what a run would refuse: undecodable, or not the calibrated size.
-        if (lacksTexture(imageFromMat(camera.loadImage(i)))) ++report.textureless;
+        if (experiment::lacksTexture(imageFromMat(camera.loadImage(i)))) ++report.textureless;
       } catch (const InputError& e) {
         report.problems.push_back(e.what());
       }

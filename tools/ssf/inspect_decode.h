@@ -12,7 +12,7 @@ namespace ssf::cli {
 
 struct DecodeReport {
   std::size_t images = 0;               ///< opened, over every camera
-  std::size_t textureless = 0;          ///< decoded but blank (texture_check.h)
+  std::size_t textureless = 0;          ///< decoded but blank (ssf/experiment/texture_check.h)
   std::vector<std::string> problems;    ///< "FILE: why" per unreadable or mis-sized image
 };
 
