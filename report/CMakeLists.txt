@@ -15,6 +15,7 @@ ssf_add_library(NAME report
     src/comparison_speed.cpp
     src/comparison_figures.cpp
     src/comparison_frame_table.cpp
+    src/comparison_starts.cpp
     src/comparison_report.cpp
   LINK_PUBLIC ssf::evaluation nlohmann_json::nlohmann_json
   LINK_PRIVATE ssf::datasets)

@@ -18,17 +18,34 @@ namespace {
 
 using namespace yaml_detail;
 
+std::string parseStart(const Context& ctx, const YAML::Node& node, const std::string& key) {
+  const std::string start = text(ctx, node, key);
+  if (start != kGroundTruthStart && !parseInitializationMode(start)) {
+    ctx.fail(node, key, "must be ground-truth, static, dynamic or auto, got '" + start + "'");
+  }
+  return start;
+}
+
+/// `initialization:` one start, or a list of distinct starts (one grid dimension).
+std::vector<std::string> parseStarts(const Context& ctx, const YAML::Node& node) {
+  if (!node.IsSequence()) return {parseStart(ctx, node, "initialization")};
+  if (node.size() == 0) ctx.fail(node, "initialization", "must be a start or a non-empty list of starts");
+  std::vector<std::string> starts;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string key = "initialization[" + std::to_string(i) + "]";
+    const std::string start = parseStart(ctx, node[i], key);
+    if (std::find(starts.begin(), starts.end(), start) != starts.end()) {
+      ctx.fail(node[i], key, "duplicate start '" + start + "'");
+    }
+    starts.push_back(start);
+  }
+  return starts;
+}
+
 void parseHeader(const Context& ctx, const YAML::Node& root, Experiment& x) {
   if (root["name"]) x.name = text(ctx, root["name"], "name");
   if (root["description"]) x.description = text(ctx, root["description"], "description");
-  if (root["initialization"]) {
-    const std::string init = text(ctx, root["initialization"], "initialization");
-    if (init != "ground-truth" && !parseInitializationMode(init)) {
-      ctx.fail(root["initialization"], "initialization", "must be ground-truth, static, dynamic or auto");
-    }
-    x.initialize_from_ground_truth = init == "ground-truth";
-    if (!x.initialize_from_ground_truth) x.initialization = init;
-  }
+  if (root["initialization"]) x.starts = parseStarts(ctx, root["initialization"]);
   if (root["seeds"]) {
     const YAML::Node seeds = root["seeds"];
     if (!seeds.IsSequence() || seeds.size() == 0) ctx.fail(seeds, "seeds", "must be a non-empty list of integers");

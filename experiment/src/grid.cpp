@@ -29,17 +29,20 @@ std::vector<RunSpec> planRuns(const Experiment& experiment, const std::vector<Pr
         // A clean run does not depend on the degradation seed: run it once.
         const std::size_t seed_count = condition.degradation ? experiment.seeds.size() : 1;
         for (std::size_t s = 0; s < seed_count; ++s) {
-          RunSpec run;
-          run.dataset = d;
-          run.condition = c;
-          run.estimator = e;
-          run.seed = experiment.seeds[s];
-          run.degradation = condition.degradation;
-          if (run.degradation) run.degradation->seed = run.seed;
-          run.frames = frames;
-          run.key = runKey(experiment, datasets[d], run, build_identity);
-          run.dir = runs_dir / run.key;
-          runs.push_back(std::move(run));
+          for (std::size_t start = 0; start < experiment.starts.size(); ++start) {
+            RunSpec run;
+            run.dataset = d;
+            run.condition = c;
+            run.estimator = e;
+            run.seed = experiment.seeds[s];
+            run.start = start;
+            run.degradation = condition.degradation;
+            if (run.degradation) run.degradation->seed = run.seed;
+            run.frames = frames;
+            run.key = runKey(experiment, datasets[d], run, build_identity);
+            run.dir = runs_dir / run.key;
+            runs.push_back(std::move(run));
+          }
         }
       }
     }
@@ -49,7 +52,13 @@ std::vector<RunSpec> planRuns(const Experiment& experiment, const std::vector<Pr
 
 std::string runLabel(const Experiment& x, const RunSpec& run) {
   return x.datasets[run.dataset].name + "/" + x.conditions[run.condition].name + "/" +
-         x.estimators[run.estimator].label + (run.degradation ? " seed " + std::to_string(run.seed) : "");
+         x.estimators[run.estimator].label + (run.degradation ? " seed " + std::to_string(run.seed) : "") +
+         (x.starts.size() > 1 ? " (" + x.starts[run.start] + " start)" : "");
+}
+
+std::string estimatorStartLabel(const Experiment& x, std::size_t estimator, std::size_t start) {
+  const std::string& label = x.estimators[estimator].label;
+  return x.starts.size() > 1 ? label + " (" + x.starts[start] + " start)" : label;
 }
 
 }  // namespace ssf::experiment

@@ -69,8 +69,19 @@ void describeGrid(const Experiment& experiment, const std::vector<PreparedDatase
                                 c.degradation.has_value() && isSingleKind(*c.degradation), c.sweep, c.intensity,
                                 c.intensity_label});
   }
-  for (const EstimatorSpec& e : experiment.estimators) {
-    input.estimators.push_back({e.label, report::estimatorFamily(e.request.name), e.request.name});
+  const bool several_starts = experiment.starts.size() > 1;
+  if (several_starts) input.starts = experiment.starts;
+  for (std::size_t e = 0; e < experiment.estimators.size(); ++e) {
+    const EstimatorSpec& spec = experiment.estimators[e];
+    for (std::size_t s = 0; s < (several_starts ? experiment.starts.size() : 1); ++s) {
+      report::ComparisonEstimator row{estimatorStartLabel(experiment, e, s), report::estimatorFamily(spec.request.name),
+                                      spec.request.name};
+      if (several_starts) {
+        row.start = experiment.starts[s];
+        row.base_label = spec.label;
+      }
+      input.estimators.push_back(std::move(row));
+    }
   }
   for (const SkippedEstimator& s : experiment.skipped_estimators) input.skipped_estimators.emplace_back(s.name, s.reason);
 }

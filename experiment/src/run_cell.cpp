@@ -7,6 +7,7 @@
 
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/datasets/trajectory.h"
+#include "ssf/estimator/input_error.h"
 #include "ssf/experiment/run_pipeline.h"
 
 namespace ssf::experiment {
@@ -16,20 +17,38 @@ bool finitePose(const StampedPose& p) {
   return p.T_W_B.translation().allFinite() && p.T_W_B.rotation().coeffs().allFinite();
 }
 
-/// Why a finished run's trajectory fails it ("never initialized", "diverged: ..."); empty when it does not.
+/// Why a finished run's trajectory fails it ("never started: ...", "diverged: ..."); empty when it does not.
 std::string trajectoryProblem(const RunResult& run) {
-  if (!run.diagnostics.initialized_at_ns || run.trajectory.empty()) return "never initialized";
+  const EstimatorDiagnostics& d = run.diagnostics;
+  if (!d.initialized_at_ns) {
+    return "never started: " + (d.not_started_reason.empty() ? "no start attempted" : d.not_started_reason);
+  }
+  if (run.trajectory.empty()) return "started, but wrote no pose";
   for (const StampedPose& pose : run.trajectory) {
     if (!finitePose(pose)) return "diverged: non-finite pose at t = " + formatNsAsSeconds(pose.t_ns) + " s";
   }
   return "";
 }
 
-void writeRecord(const RunSpec& run, const RunRecord& record) {
+/// How the run started and when: seconds from the first camera frame, on the IMU clock
+/// the estimators stamp their first state with.
+void recordStart(const EstimatorDiagnostics& d, const Sequence& sequence, RunRecord& record) {
+  if (!d.initialized_at_ns) return;
+  record.started = d.initialized_from_ground_truth ? kGroundTruthStart : d.start;
+  const CameraStream& camera = sequence.cameras.front();
+  const TimestampNs first = camera.frames.front().t_ns + camera.calibration.time_offset_ns;
+  record.started_after_s = nsToSeconds(*d.initialized_at_ns - first);
+}
+
+void writeRecord(const RunSpec& run, const Experiment& experiment, const RunRecord& record) {
   nlohmann::json j;
   j["key"] = run.key;
   j["status"] = record.ok ? "ok" : "fail";
   j["reason"] = record.reason;
+  const nlohmann::json null;
+  j["start"] = {{"requested", experiment.starts[run.start]},
+                {"how", record.started.empty() ? null : nlohmann::json(record.started)},
+                {"after_first_frame_s", record.started_after_s ? nlohmann::json(*record.started_after_s) : null}};
   j["wall_time_s"] = record.wall_time_s;
   j["has_measurements"] = record.has_measurements;
   j["diagnostics"] = record.diagnostics;
@@ -41,8 +60,9 @@ PipelineRequest pipelineRequest(const RunSpec& run, const Experiment& experiment
   PipelineRequest request;
   request.estimator = experiment.estimators[run.estimator].request;
   request.degradation = run.degradation;
-  request.initialize_from_ground_truth = experiment.initialize_from_ground_truth;
-  if (!experiment.initialize_from_ground_truth) request.estimator.initialization = experiment.initialization;
+  const std::string& start = experiment.starts[run.start];
+  request.initialize_from_ground_truth = start == kGroundTruthStart;
+  if (!request.initialize_from_ground_truth) request.estimator.initialization = start;
   request.progress = progress;
   return request;
 }
@@ -58,6 +78,7 @@ void runAndWrite(const RunSpec& run, const Experiment& experiment, const Prepare
   record.diagnostics = runDiagnosticsJson(request, sources, sequence, result);
   record.wall_time_s = result.run.wall_time_s;
   record.reason = trajectoryProblem(result.run);
+  recordStart(result.run.diagnostics, sequence, record);
   record.ok = record.reason.empty();
   // A non-finite pose is never written (writeTrajectory refuses it); the record says why.
   const Trajectory& trajectory = result.run.trajectory;
@@ -71,6 +92,16 @@ void runAndWrite(const RunSpec& run, const Experiment& experiment, const Prepare
     });
     record.has_measurements = true;
   }
+}
+
+/// result.json's `start` (absent from records written before it was kept).
+void readStart(const nlohmann::json& result, RunRecord& record) {
+  const auto start = result.find("start");
+  if (start == result.end() || !start->is_object()) return;
+  const nlohmann::json how = start->value("how", nlohmann::json());
+  const nlohmann::json after = start->value("after_first_frame_s", nlohmann::json());
+  if (how.is_string()) record.started = how.get<std::string>();
+  if (after.is_number()) record.started_after_s = after.get<double>();
 }
 
 }  // namespace
@@ -87,6 +118,7 @@ std::optional<RunRecord> loadCachedRun(const RunSpec& run) {
     record.wall_time_s = j.value("wall_time_s", 0.0);
     record.has_measurements = j.value("has_measurements", false);
     record.diagnostics = j.at("diagnostics");
+    readStart(j, record);
     record.cached = true;
     if (record.ok && !std::filesystem::exists(run.dir / "trajectory.tum")) return std::nullopt;
     return record;
@@ -101,17 +133,23 @@ RunRecord executeRun(const RunSpec& run, const Experiment& experiment, const Pre
   RunRecord record;
   if (!experiment.estimators[run.estimator].unavailable.empty()) {
     record.reason = experiment.estimators[run.estimator].unavailable;
-    writeRecord(run, record);
+    writeRecord(run, experiment, record);
     return record;
   }
+  auto failed = [&record](const std::string& reason) {
+    record.ok = false;
+    record.reason = reason;
+    record.diagnostics = nullptr;
+  };
   try {
     runAndWrite(run, experiment, dataset, pipelineRequest(run, experiment, progress), record);
+  } catch (const InputError& e) {
+    // The pipeline refuses a start the estimator does not have (no dynamic start): it never started.
+    failed(e.field() == "initialization" ? "never started: " + e.problem() : std::string(e.what()));
   } catch (const std::exception& e) {
-    record.ok = false;
-    record.reason = e.what();
-    record.diagnostics = nullptr;
+    failed(e.what());
   }
-  writeRecord(run, record);
+  writeRecord(run, experiment, record);
   return record;
 }
 

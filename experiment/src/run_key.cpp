@@ -33,7 +33,8 @@ std::string runKey(const Experiment& experiment, const PreparedDataset& dataset,
       hash.addFileContents(*file);
     }
   }
-  hash.add(experiment.initialize_from_ground_truth ? "init ground-truth" : "init " + experiment.initialization);
+  // "init <start>" whatever the other starts: a scalar experiment's keys stay as they were.
+  hash.add("init " + experiment.starts[run.start]);
   return hash.hex();
 }
 

@@ -109,6 +109,8 @@ report::ComparisonRun scoreRun(const RunSpec& run, const RunRecord& record, cons
     out.frames_textureless = record.diagnostics.value("frames_textureless", std::size_t{0});
   }
   out.reset_reasons = resetReasons(record.diagnostics);
+  out.started = record.started;
+  if (record.started_after_s) out.started_after_s = *record.started_after_s;
   if (!record.ok) {
     out.reason = record.reason;
     return out;

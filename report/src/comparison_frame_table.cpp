@@ -26,6 +26,7 @@ bool isInertialVariant(const std::string& name) { return isPaperVariant(name) &&
 struct Row {
   std::string label;
   std::string name;           ///< estimator name, or the baseline's name
+  std::string start;          ///< the estimator row's start when the experiment has several
   std::string role;           ///< "estimator (family)", "baseline", "baseline (estimator)"
   bool baseline = false;
   bool present = false;       ///< any seed has numbers
@@ -78,6 +79,7 @@ Row estimatorRow(const ComparisonInput& input, const CellRuns& cell, std::size_t
   Row row;
   row.label = input.estimators[e].label;
   row.name = input.estimators[e].name.empty() ? input.estimators[e].label : input.estimators[e].name;
+  row.start = input.estimators[e].start;
   row.baseline = row.name == kDeadReckoning;
   row.role = row.baseline ? "baseline (estimator)" : "estimator (" + input.estimators[e].family + ")";
   row.seeds = cell.runs.size();
@@ -214,10 +216,11 @@ std::string baselineLine(const std::vector<Row>& rows) {
 }
 
 /// The row of estimator `name` with numbers, also when they come from runs the failure
-/// criteria failed (a diverged dead reckoning still has a real per-frame error).
-const Row* findRow(const std::vector<Row>& rows, const std::string& name) {
+/// criteria failed (a diverged dead reckoning still has a real per-frame error); with
+/// several starts, the one of start `start` (variants compare within one start).
+const Row* findRow(const std::vector<Row>& rows, const std::string& name, const std::string& start) {
   for (const Row& r : rows) {
-    if (r.name == name && r.present) return &r;
+    if (r.name == name && r.start == start && r.present) return &r;
   }
   return nullptr;
 }
@@ -304,30 +307,28 @@ std::vector<std::string> perFrameFindings(const ComparisonInput& input, const Ce
     for (std::size_t c : conditionsWithRows(input, cells, d)) {
       const std::vector<Row> rows = tableRows(input, cells, d, c);
       const std::string where = input.datasets[d].name + "/" + input.conditions[c].name;
-      if (const Row* vo = findRow(rows, kVisionOnly)) {
-        for (const Row& r : rows) {
-          if (!isInertialVariant(r.name) || !r.present) continue;
-          ++rotation_checked;
-          if (!(r.r_mean < vo->r_mean)) {
-            rotation_misses.push_back(r.label + " on " + where + " (r " + formatNumber(r.r_mean, 3) + " vs " +
-                                      formatNumber(vo->r_mean, 3) + " deg" + failedNote(r) + failedNote(*vo) + ")");
-          }
+      for (const Row& r : rows) {
+        const Row* vo = findRow(rows, kVisionOnly, r.start);
+        if (vo == nullptr || !isInertialVariant(r.name) || !r.present) continue;
+        ++rotation_checked;
+        if (!(r.r_mean < vo->r_mean)) {
+          rotation_misses.push_back(r.label + " on " + where + " (r " + formatNumber(r.r_mean, 3) + " vs " +
+                                    formatNumber(vo->r_mean, 3) + " deg" + failedNote(r) + failedNote(*vo) + ")");
         }
       }
-      if (const Row* dr = findRow(rows, kDeadReckoning)) {
-        for (const Row& r : rows) {
-          if (!isPaperVariant(r.name) || !r.present) continue;
-          ++translation_checked;
-          if (!(r.t_mean < dr->t_mean)) {
-            translation_misses.push_back(r.label + " on " + where + " (t " + formatNumber(r.t_mean, 4) + " vs " +
-                                         formatNumber(dr->t_mean, 4) + " m" + failedNote(r) + failedNote(*dr) + ")");
-          }
-          if (!std::isfinite(r.kitti_t_rel) || !std::isfinite(dr->kitti_t_rel)) continue;
-          ++kitti_checked;
-          if (!(r.kitti_t_rel < dr->kitti_t_rel)) {
-            kitti_misses.push_back(r.label + " on " + where + " (" + formatNumber(r.kitti_t_rel, 3) + " vs " +
-                                   formatNumber(dr->kitti_t_rel, 3) + " %" + failedNote(r) + failedNote(*dr) + ")");
-          }
+      for (const Row& r : rows) {
+        const Row* dr = findRow(rows, kDeadReckoning, r.start);
+        if (dr == nullptr || !isPaperVariant(r.name) || !r.present) continue;
+        ++translation_checked;
+        if (!(r.t_mean < dr->t_mean)) {
+          translation_misses.push_back(r.label + " on " + where + " (t " + formatNumber(r.t_mean, 4) + " vs " +
+                                       formatNumber(dr->t_mean, 4) + " m" + failedNote(r) + failedNote(*dr) + ")");
+        }
+        if (!std::isfinite(r.kitti_t_rel) || !std::isfinite(dr->kitti_t_rel)) continue;
+        ++kitti_checked;
+        if (!(r.kitti_t_rel < dr->kitti_t_rel)) {
+          kitti_misses.push_back(r.label + " on " + where + " (" + formatNumber(r.kitti_t_rel, 3) + " vs " +
+                                 formatNumber(dr->kitti_t_rel, 3) + " %" + failedNote(r) + failedNote(*dr) + ")");
         }
       }
     }

@@ -92,6 +92,10 @@ std::vector<std::string> headlineSentences(const ComparisonInput& input, const C
 std::vector<Table> sweepTables(const ComparisonInput& input, const Cells& cells);
 std::vector<Figure> sweepFigures(const ComparisonInput& input, const Cells& cells);
 
+/// Starts (comparison_starts.cpp), with several starts only: per estimator, dataset and
+/// condition a column group per start (how it started, when, ATE, ATE over the ground-truth start's).
+Table startsTable(const ComparisonInput& input, const Cells& cells);
+
 /// Row indices where the family changes from the previous row (LaTeX rules).
 std::vector<std::size_t> familyRules(const std::vector<std::string>& row_families);
 

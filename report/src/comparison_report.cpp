@@ -58,6 +58,22 @@ nlohmann::json dataOf(const ComparisonInput& input) {
   return j;
 }
 
+/// With several starts: each estimator row's start and each run's (asked for, how, when).
+void addStartData(const ComparisonInput& input, nlohmann::json& j) {
+  if (input.starts.empty()) return;
+  j["starts"] = input.starts;
+  for (std::size_t e = 0; e < input.estimators.size(); ++e) {
+    j["estimators"][e]["estimator"] = input.estimators[e].base_label;
+    j["estimators"][e]["start"] = input.estimators[e].start;
+  }
+  for (std::size_t i = 0; i < input.runs.size(); ++i) {
+    const ComparisonRun& r = input.runs[i];
+    j["runs"][i]["start"] = input.estimators[r.estimator].start;
+    j["runs"][i]["started"] = r.started.empty() ? nlohmann::json() : nlohmann::json(r.started);
+    j["runs"][i]["started_after_s"] = number(r.started_after_s);
+  }
+}
+
 Section overview(const ComparisonInput& input) {
   Section s;
   s.heading = "Datasets, conditions and estimators";
@@ -144,6 +160,16 @@ nlohmann::json rowsOf(const Table& table) {
   return rows;
 }
 
+Section starts(const ComparisonInput& input, const Cells& cells) {
+  Section s;
+  s.heading = "Starts";
+  s.paragraphs.push_back("Each estimator ran once per start; the tables above have a row per estimator and start. "
+                         "Here, per estimator, dataset and condition: how each start started, when, and the ATE of "
+                         "each start side by side.");
+  s.tables.push_back(comparison::startsTable(input, cells));
+  return s;
+}
+
 Section robustnessCurves(const ComparisonInput& input, const Cells& cells) {
   Section s;
   s.heading = "Robustness curves — error against degradation intensity";
@@ -180,6 +206,8 @@ Document buildComparisonReport(const ComparisonInput& input) {
   table5.heading = "Table 5 — classical vs learned";
   table5.tables = {comparison::familyTable(input, cells)};
   doc.sections.push_back(std::move(table5));
+  const Section starts_section = input.starts.empty() ? Section{} : starts(input, cells);
+  if (!input.starts.empty()) doc.sections.push_back(starts_section);
 
   Section per_frame;
   per_frame.heading = "Per-frame relative pose error (paper metric)";
@@ -219,6 +247,8 @@ Document buildComparisonReport(const ComparisonInput& input) {
   }
   doc.sections.push_back(std::move(masks));
   doc.data = dataOf(input);
+  addStartData(input, doc.data);
+  if (!input.starts.empty()) doc.data["starts_table"] = rowsOf(starts_section.tables.front());
   doc.data["headline"] = {{"sentences", headline_section.paragraphs}, {"rows", rowsOf(headline_section.tables.front())}};
   if (const nlohmann::json per_frame_data = comparison::perFrameData(input, cells); !per_frame_data.empty()) {
     doc.data["per_frame"] = per_frame_data;

@@ -24,7 +24,9 @@ std::string fixedText(double value, int decimals) {
 void printStart(const ex::Experiment& x, std::size_t jobs) {
   std::cout << "ssf compare: experiment '" << x.name << "' (" << x.source << "), " << x.datasets.size()
             << " datasets, " << x.conditions.size() << " conditions, " << x.estimators.size() << " estimators, "
-            << x.seeds.size() << " seeds, " << jobs << " jobs\n";
+            << x.seeds.size() << " seeds, "
+            << (x.starts.size() > 1 ? std::to_string(x.starts.size()) + " starts, " : std::string()) << jobs
+            << " jobs\n";
   for (const ex::SkippedEstimator& s : x.skipped_estimators) {
     std::cout << "  skipping estimator " << s.name << ": " << s.reason << "\n";
   }

@@ -24,7 +24,12 @@ report::ComparisonInput comparisonInput(const Experiment& experiment, const std:
 /// The paragraphs under the report's title: description, seeds, alignment, initialization.
 std::vector<std::string> reportNotes(const Experiment& experiment);
 
-/// Datasets (with skipped ones), conditions and estimators (with skipped ones) into `input`.
+/// The report's estimator row of a cell: the estimator, or with several starts its row
+/// for the cell's start (estimator-major: msckf's starts, then the next estimator's).
+std::size_t reportEstimator(const Experiment& experiment, const RunSpec& run);
+
+/// Datasets (with skipped ones), conditions and estimators (with skipped ones; one row
+/// per estimator and start when the experiment has several starts) into `input`.
 void describeGrid(const Experiment& experiment, const std::vector<PreparedDataset>& datasets,
                   report::ComparisonInput& input);
 

@@ -59,6 +59,9 @@ struct SkippedEstimator {
   std::string reason;
 };
 
+/// The benchmarking start: the ground-truth state at the first frame (no real start).
+inline constexpr const char* kGroundTruthStart = "ground-truth";
+
 struct Experiment {
   std::string name = "experiment";
   std::string description;
@@ -68,8 +71,9 @@ struct Experiment {
   std::vector<EstimatorSpec> estimators;
   std::vector<SkippedEstimator> skipped_estimators;  ///< listed but not registered in this build
   std::vector<std::uint64_t> seeds = {1};            ///< degradation seeds; one run per seed
-  bool initialize_from_ground_truth = true;          ///< benchmarking start (flagged in the report)
-  std::string initialization = "static";             ///< otherwise: static | dynamic | auto (EstimatorRequest)
+  /// How the estimators start, a grid dimension like the seeds: ground-truth (benchmarking,
+  /// flagged in the report) or static | dynamic | auto (EstimatorRequest::initialization).
+  std::vector<std::string> starts = {kGroundTruthStart};
   evaluation::EvaluationOptions evaluation;          ///< alignment, KITTI lengths, RPE deltas
   std::string alignment_name = "posyaw";
   FailureCriteria failure;

@@ -1,6 +1,6 @@
 #pragma once
 // Running one cell of the grid, and its cached result:
-//   <runs_dir>/<key>/result.json     status ("ok" | "fail"), reason, diagnostics, timing
+//   <runs_dir>/<key>/result.json     status ("ok" | "fail"), reason, start, diagnostics, timing
 //   <runs_dir>/<key>/trajectory.tum  body poses (camera clock)
 //   <runs_dir>/<key>/labels.csv      degradation labels (degraded runs)
 //   <runs_dir>/<key>/measurements.csv  learned per-frame measurements, when the estimator has them
@@ -21,7 +21,9 @@ namespace ssf::experiment {
 
 struct RunRecord {
   bool ok = false;
-  std::string reason;         ///< why it failed (exception, never initialized, diverged)
+  std::string reason;         ///< why it failed (exception, "never started: ...", diverged)
+  std::string started;        ///< how it started: static | dynamic | ground-truth; empty = never
+  std::optional<double> started_after_s;  ///< [s] from the first camera frame to its first state
   nlohmann::json diagnostics; ///< the `ssf run` diagnostics JSON (null when it threw)
   double wall_time_s = 0.0;   ///< [s] of the run that produced it
   bool cached = false;        ///< read from an earlier comparison

@@ -16,8 +16,9 @@ std::string buildIdentity();
 
 /// Hashes `build_identity`, the dataset's content key, the degradation config with its
 /// seed (or "clean"), the estimator name, the contents of its model (the shipped default
-/// when none is given), estimator-config and front-end-config files, and the
-/// initialization. Not the labels, names, file paths, metrics or Fail rules.
+/// when none is given), estimator-config and front-end-config files, and the run's
+/// start (Experiment::starts[run.start]). Not the labels, names, file paths, metrics or
+/// Fail rules.
 std::string runKey(const Experiment& experiment, const PreparedDataset& dataset, const RunSpec& run,
                    const std::string& build_identity);
 

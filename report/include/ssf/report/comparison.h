@@ -5,6 +5,7 @@
 // No timings here on purpose: the report must be identical when rerun.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -36,10 +37,14 @@ struct ComparisonCondition {
   std::string intensity_label = {};  ///< its axis label (e.g. "event rate of occlusion")
 };
 
+/// One row of the report's tables: an estimator, or with several starts (ComparisonInput::starts)
+/// an estimator started one way ("msckf (auto start)").
 struct ComparisonEstimator {
   std::string label;
   std::string family;       ///< "classical", "learned" or "hybrid"
   std::string name = {};    ///< registered estimator name (e.g. "neural-vo"); empty = unknown
+  std::string start = {};   ///< with several starts: this row's ("auto"); empty with one
+  std::string base_label = {};  ///< with several starts: the estimator's own label ("msckf")
 };
 
 /// What one run's figures need (kept for the first seed of each cell only).
@@ -68,6 +73,8 @@ struct ComparisonRun {
   std::size_t resets = 0;      ///< estimator failure events it recovered from (re-initializations)
   std::string reset_reasons;   ///< what the estimator said when it reset (distinct, "; "-joined)
   std::size_t frames_textureless = 0;  ///< frames with no usable texture it was fed (blank images: a warning)
+  std::string started = {};    ///< how it started: static | dynamic | ground-truth; empty = never
+  double started_after_s = std::numeric_limits<double>::quiet_NaN();  ///< [s] after the first frame; NaN = never
   /// Degradation group ("clean", "occlusion", ...) -> (t MAE [m], r MAE [deg]).
   std::map<std::string, std::pair<double, double>> by_label;
   std::optional<RunFigureData> figures;
@@ -93,6 +100,9 @@ struct ComparisonInput {
   std::vector<ComparisonDataset> datasets;
   std::vector<ComparisonCondition> conditions;
   std::vector<ComparisonEstimator> estimators;
+  /// The starts when the experiment asks for several (estimators then hold one row per
+  /// estimator and start, and the report has a Starts section); empty with one start.
+  std::vector<std::string> starts;
   std::vector<std::pair<std::string, std::string>> skipped_estimators;  ///< (name, why)
   std::vector<std::pair<std::string, std::string>> skipped_datasets;    ///< (name, why)
   std::vector<ComparisonRun> runs;
