@@ -1,7 +1,9 @@
 #include "ssf/frontends/grid_detector.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <tuple>
 
 #include <opencv2/features2d.hpp>
@@ -21,14 +23,57 @@ bool stronger(const Candidate& a, const Candidate& b) {
   return std::make_tuple(-a.response, a.uv.y, a.uv.x) < std::make_tuple(-b.response, b.uv.y, b.uv.x);
 }
 
-// Sub-pixel filled disc of radius r around p (cv::circle with 4 fractional bits).
-void clearDisc(cv::Mat& mask, const cv::Point2f& p, double radius) {
-  constexpr int kShift = 4;
-  constexpr double kScale = 1 << kShift;
-  const cv::Point centre(static_cast<int>(std::lround(p.x * kScale)), static_cast<int>(std::lround(p.y * kScale)));
-  cv::circle(mask, centre, static_cast<int>(std::lround(radius * kScale)), cv::Scalar(0), cv::FILLED, cv::LINE_8,
-             kShift);
-}
+constexpr int kDiscShift = 4;  // fractional bits of the disc's centre and radius
+constexpr int kDiscScale = 1 << kDiscShift;
+
+// A row of pixels cv::circle clears, relative to the whole pixel of the disc's centre.
+struct DiscRun {
+  int dy, x0, x1;
+};
+
+// The discs cv::circle draws, as row runs per sub-pixel offset of the centre (built once
+// from cv::circle itself). Its rasterization is integer arithmetic, so moving the centre
+// by whole pixels moves the same pixels as long as the image border clips nothing.
+class DiscStencils {
+ public:
+  /// Half the edge of the square the stencils cover [px].
+  int reach() const { return reach_; }
+
+  const std::vector<DiscRun>& runs(int r16, int fx, int fy) {
+    if (r16 != r16_) {
+      r16_ = r16;
+      reach_ = r16 / kDiscScale + 3;
+      for (auto& s : stencils_) s.clear();
+      built_.fill(false);
+    }
+    const int k = fy * kDiscScale + fx;
+    if (!built_[k]) build(fx, fy, stencils_[k]);
+    built_[k] = true;
+    return stencils_[k];
+  }
+
+ private:
+  void build(int fx, int fy, std::vector<DiscRun>& runs) const {
+    const int side = 2 * reach_ + 1;
+    cv::Mat scratch(side, side, CV_8UC1, cv::Scalar(255));
+    cv::circle(scratch, cv::Point(reach_ * kDiscScale + fx, reach_ * kDiscScale + fy), r16_, cv::Scalar(0), cv::FILLED,
+               cv::LINE_8, kDiscShift);
+    for (int y = 0; y < side; ++y) {
+      const unsigned char* row = scratch.ptr<unsigned char>(y);
+      for (int x = 0; x < side; ++x) {
+        if (row[x] != 0) continue;
+        const int x0 = x;
+        while (x + 1 < side && row[x + 1] == 0) ++x;
+        runs.push_back({y - reach_, x0 - reach_, x - reach_});
+      }
+    }
+  }
+
+  int r16_ = -1;
+  int reach_ = 0;
+  std::array<std::vector<DiscRun>, kDiscScale * kDiscScale> stencils_;
+  std::array<bool, kDiscScale * kDiscScale> built_{};
+};
 
 // Keeps the strongest `keep` candidates of one cell (the others could only be used if
 // many of these were blocked by neighbours) and appends them to `out`.
@@ -121,6 +166,23 @@ void fastRun(const cv::Mat& gray, const cv::Mat& mask, const DetectionGrid& grid
 }
 
 }  // namespace
+
+void clearDisc(cv::Mat& mask, const cv::Point2f& p, double radius) {
+  const int cx16 = static_cast<int>(std::lround(p.x * kDiscScale));
+  const int cy16 = static_cast<int>(std::lround(p.y * kDiscScale));
+  const int r16 = static_cast<int>(std::lround(radius * kDiscScale));
+  // cv::circle costs half of the detection; copying its stencils keeps its pixels.
+  thread_local DiscStencils stencils;
+  const std::vector<DiscRun>& runs = stencils.runs(r16, cx16 & (kDiscScale - 1), cy16 & (kDiscScale - 1));
+  const int x = cx16 >> kDiscShift, y = cy16 >> kDiscShift, reach = stencils.reach();
+  if (x - reach < 0 || y - reach < 0 || x + reach >= mask.cols || y + reach >= mask.rows) {
+    cv::circle(mask, cv::Point(cx16, cy16), r16, cv::Scalar(0), cv::FILLED, cv::LINE_8, kDiscShift);  // clipped
+    return;
+  }
+  for (const DiscRun& run : runs) {
+    std::memset(mask.ptr<unsigned char>(y + run.dy) + x + run.x0, 0, static_cast<std::size_t>(run.x1 - run.x0 + 1));
+  }
+}
 
 DetectionGrid::DetectionGrid(int width, int height, const KltOptions& options)
     : cols((width + options.cell_size_px - 1) / options.cell_size_px),

@@ -68,29 +68,61 @@ const FlowPyramid* KltTracker::anchorPyramid(std::uint64_t frame) const {
   return nullptr;
 }
 
-std::vector<std::size_t> KltTracker::refineAgainstAnchors(const FlowPyramid& pyramid, const std::vector<std::size_t>& kept,
-                                                          std::vector<cv::Point2f>& points,
-                                                          std::vector<Eigen::Matrix2d>& deformations,
-                                                          std::vector<unsigned char>& reanchor,
-                                                          TrackingStats& stats) const {
-  deformations.resize(kept.size());
-  reanchor.assign(kept.size(), 0);
-  for (std::size_t j = 0; j < kept.size(); ++j) deformations[j] = previous_anchors_[kept[j]].A;
+bool KltTracker::refineAffine(const cv::Mat& anchor_image, const cv::Mat& image, TrackAnchor& anchor,
+                              cv::Point2f& point) const {
   AffineRefinementOptions affine;
   affine.half_window_px = options_.lk_window_px / 2;
   affine.max_iterations = options_.anchor_max_iterations;
   affine.epsilon_px = options_.anchor_epsilon_px;
   affine.max_deformation = options_.anchor_max_deformation;
-  // Grouped by anchor frame (at most anchor_max_age_frames + 1 groups): one pyramid
-  // look-up per group, and one LK call per group for the translation-only refinement.
-  std::vector<std::size_t> order(kept.size());
-  for (std::size_t j = 0; j < kept.size(); ++j) order[j] = j;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return previous_anchors_[kept[a]].frame < previous_anchors_[kept[b]].frame;
-  });
-  std::vector<unsigned char> pass(kept.size(), 1);
+  if (!anchor.patch) {
+    anchor.patch = std::make_shared<const AffineTemplate>(
+        makeAffineTemplate(anchor_image, Eigen::Vector2d(anchor.uv.x, anchor.uv.y), affine.half_window_px));
+  }
+  AffinePatch guess;
+  guess.centre = Eigen::Vector2d(point.x, point.y);
+  guess.A = anchor.A;
+  const AffinePatch fit = refineAffinePatch(*anchor.patch, image, guess, affine);
+  const double max_correction = options_.anchor_max_correction_px;
+  if (!fit.ok || (fit.centre - guess.centre).squaredNorm() > max_correction * max_correction ||
+      !camera_.isInside(fit.centre, options_.border_px)) {
+    return false;
+  }
+  point = cv::Point2f(static_cast<float>(fit.centre.x()), static_cast<float>(fit.centre.y()));
+  anchor.A = fit.A;
+  return true;
+}
+
+std::vector<unsigned char> KltTracker::refineTranslation(const FlowPyramid& anchor, const FlowPyramid& pyramid,
+                                                         const std::vector<std::size_t>& group,
+                                                         const std::vector<TrackAnchor>& anchors,
+                                                         std::vector<cv::Point2f>& points) const {
+  std::vector<cv::Point2f> from, guesses;
+  for (const std::size_t j : group) {
+    from.push_back(anchors[j].uv);
+    guesses.push_back(points[j]);
+  }
+  const FlowResult refined = refinePyramidalLk(anchor, pyramid, from, guesses, options_.anchor_pyramid_levels, options_);
   const double max_correction2 = options_.anchor_max_correction_px * options_.anchor_max_correction_px;
-  const double border = options_.border_px;
+  std::vector<unsigned char> ok(group.size(), 0);
+  for (std::size_t g = 0; g < group.size(); ++g) {
+    const cv::Point2f p = refined.points[g];
+    const cv::Point2f d = p - points[group[g]];
+    if (refined.ok[g] != 0 && d.dot(d) <= max_correction2 && camera_.isInside(Eigen::Vector2d(p.x, p.y), options_.border_px)) {
+      points[group[g]] = p;
+      ok[g] = 1;
+    }
+  }
+  return ok;
+}
+
+std::vector<std::size_t> KltTracker::refineAgainstAnchors(const FlowPyramid& pyramid, std::vector<TrackAnchor>& anchors,
+                                                          std::vector<cv::Point2f>& points,
+                                                          std::vector<unsigned char>& reanchor,
+                                                          TrackingStats& stats) const {
+  const std::size_t n = anchors.size();
+  reanchor.assign(n, 0);
+  std::vector<unsigned char> pass(n, 1);
   // A failed refinement re-anchors the track on the current frame, or drops it.
   auto refinementFailed = [&](std::size_t j) {
     if (options_.anchor_reanchor_on_failure) {
@@ -101,57 +133,37 @@ std::vector<std::size_t> KltTracker::refineAgainstAnchors(const FlowPyramid& pyr
       ++stats.rejected_anchor;
     }
   };
+  // Grouped by anchor frame (at most anchor_max_age_frames + 1 groups): one pyramid
+  // look-up per group, and one LK call per group for the translation-only refinement.
+  std::vector<std::size_t> order(n);
+  for (std::size_t j = 0; j < n; ++j) order[j] = j;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return anchors[a].frame < anchors[b].frame; });
   std::size_t begin = 0;
-  while (begin < order.size()) {
-    const std::uint64_t anchor_frame = previous_anchors_[kept[order[begin]]].frame;
+  while (begin < n) {
+    const std::uint64_t anchor_frame = anchors[order[begin]].frame;
     std::size_t end = begin;
-    while (end < order.size() && previous_anchors_[kept[order[end]]].frame == anchor_frame) ++end;
+    while (end < n && anchors[order[end]].frame == anchor_frame) ++end;
+    const std::vector<std::size_t> group(order.begin() + static_cast<std::ptrdiff_t>(begin),
+                                         order.begin() + static_cast<std::ptrdiff_t>(end));
+    begin = end;
     // An anchor in the previous frame is the patch the frame-to-frame flow just used.
     const FlowPyramid* anchor = anchor_frame + 1 == frame_index_ ? nullptr : anchorPyramid(anchor_frame);
-    if (anchor != nullptr && options_.anchor_affine) {
-      const cv::Mat& anchor_image = (*anchor)[0];
-      const cv::Mat& image = pyramid[0];
-      for (std::size_t g = begin; g < end; ++g) {
-        const std::size_t j = order[g];
-        const TrackAnchor& a = previous_anchors_[kept[j]];
-        AffinePatch guess;
-        guess.centre = Eigen::Vector2d(points[j].x, points[j].y);
-        guess.A = a.A;
-        const AffinePatch fit = refineAffinePatch(anchor_image, Eigen::Vector2d(a.uv.x, a.uv.y), image, guess, affine);
-        const bool ok = fit.ok && (fit.centre - guess.centre).squaredNorm() <= max_correction2 &&
-                        camera_.isInside(fit.centre, border);
-        if (ok) {
-          points[j] = cv::Point2f(static_cast<float>(fit.centre.x()), static_cast<float>(fit.centre.y()));
-          deformations[j] = fit.A;
-        } else {
-          refinementFailed(j);
-        }
+    if (anchor == nullptr) continue;
+    if (options_.anchor_affine) {
+      for (const std::size_t j : group) {
+        if (!refineAffine((*anchor)[0], pyramid[0], anchors[j], points[j])) refinementFailed(j);
       }
-    } else if (anchor != nullptr) {
-      std::vector<cv::Point2f> from, guesses;
-      for (std::size_t g = begin; g < end; ++g) {
-        from.push_back(previous_anchors_[kept[order[g]]].uv);
-        guesses.push_back(points[order[g]]);
-      }
-      const FlowResult refined = refinePyramidalLk(*anchor, pyramid, from, guesses, options_.anchor_pyramid_levels, options_);
-      for (std::size_t g = begin; g < end; ++g) {
-        const std::size_t j = order[g];
-        const cv::Point2f p = refined.points[g - begin];
-        const cv::Point2f d = p - points[j];
-        const bool ok = refined.ok[g - begin] != 0 && d.dot(d) <= max_correction2 &&
-                        camera_.isInside(Eigen::Vector2d(p.x, p.y), border);
-        if (ok) {
-          points[j] = p;
-        } else {
-          refinementFailed(j);
-        }
+    } else {
+      const std::vector<unsigned char> ok = refineTranslation(*anchor, pyramid, group, anchors, points);
+      for (std::size_t g = 0; g < group.size(); ++g) {
+        if (ok[g] == 0) refinementFailed(group[g]);
       }
     }
-    begin = end;
   }
   std::vector<std::size_t> passed;
-  passed.reserve(kept.size());
-  for (std::size_t j = 0; j < kept.size(); ++j) {
+  passed.reserve(n);
+  for (std::size_t j = 0; j < n; ++j) {
     if (pass[j] != 0) passed.push_back(j);
   }
   return passed;
@@ -199,25 +211,26 @@ void KltTracker::continueTracks(const FlowPyramid& pyramid, TrackedFrame& frame,
   }
 
   std::vector<cv::Point2f> points(kept.size());
-  for (std::size_t j = 0; j < kept.size(); ++j) points[j] = forward.points[kept[j]];
-  std::vector<Eigen::Matrix2d> deformations(kept.size(), Eigen::Matrix2d::Identity());
+  std::vector<TrackAnchor> kept_anchors(kept.size());
+  for (std::size_t j = 0; j < kept.size(); ++j) {
+    points[j] = forward.points[kept[j]];
+    kept_anchors[j] = previous_anchors_[kept[j]];
+  }
   std::vector<unsigned char> reanchor(kept.size(), 0);
   if (options_.anchor_refinement && !kept.empty()) {
     std::vector<unsigned char> reanchor_all;
-    const std::vector<std::size_t> passed = refineAgainstAnchors(pyramid, kept, points, deformations, reanchor_all, frame.stats);
-    std::vector<std::size_t> kept_passed;
-    std::vector<cv::Point2f> points_passed;
-    std::vector<Eigen::Matrix2d> deformations_passed;
+    const std::vector<std::size_t> passed = refineAgainstAnchors(pyramid, kept_anchors, points, reanchor_all, frame.stats);
     reanchor.clear();
-    for (const std::size_t j : passed) {
-      kept_passed.push_back(kept[j]);
-      points_passed.push_back(points[j]);
-      deformations_passed.push_back(deformations[j]);
+    for (std::size_t p = 0; p < passed.size(); ++p) {
+      const std::size_t j = passed[p];  // j >= p: compacted in place
+      kept[p] = kept[j];
+      points[p] = points[j];
+      if (j != p) kept_anchors[p] = std::move(kept_anchors[j]);
       reanchor.push_back(reanchor_all[j]);
     }
-    kept.swap(kept_passed);
-    points.swap(points_passed);
-    deformations.swap(deformations_passed);
+    kept.resize(passed.size());
+    points.resize(passed.size());
+    kept_anchors.resize(passed.size());
   }
 
   std::vector<TrackedFeature> carried;
@@ -227,14 +240,13 @@ void KltTracker::continueTracks(const FlowPyramid& pyramid, TrackedFrame& frame,
   for (std::size_t j = 0; j < kept.size(); ++j) {
     const TrackedFeature& before = previous_features_[kept[j]];
     carried.push_back(makeFeature(before.id, points[j], before.first_t_ns, before.length + 1));
-    TrackAnchor anchor = previous_anchors_[kept[j]];
-    anchor.A = deformations[j];
+    TrackAnchor& anchor = kept_anchors[j];
     // An old anchor is replaced by the refined position here: the error then grows only
     // by one refinement per anchor_max_age_frames instead of one LK step per frame.
     if (reanchor[j] != 0 || frame_index_ - anchor.frame >= static_cast<std::uint64_t>(options_.anchor_max_age_frames)) {
-      anchor = TrackAnchor{frame_index_, points[j], Eigen::Matrix2d::Identity()};
+      anchor = TrackAnchor{frame_index_, points[j], Eigen::Matrix2d::Identity(), nullptr};
     }
-    carried_anchors.push_back(anchor);
+    carried_anchors.push_back(std::move(anchor));
   }
 
   if (options_.ransac && !carried.empty()) {
@@ -304,7 +316,7 @@ TrackedFrame KltTracker::track(TimestampNs t_ns, const cv::Mat& gray) {
   for (std::size_t i = anchors.size(); i < frame.features.size(); ++i) {
     const Eigen::Vector2d& uv = frame.features[i].uv;
     anchors.push_back(TrackAnchor{frame_index_, cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y())),
-                                  Eigen::Matrix2d::Identity()});
+                                  Eigen::Matrix2d::Identity(), nullptr});
   }
 
   if (options_.anchor_refinement) {

@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
+
+#include <opencv2/imgproc.hpp>
 
 #include "ssf/frontends/grid_detector.h"
 #include "synthetic_images.h"
@@ -99,4 +102,21 @@ TEST(DetectionGrid, SizesCellsAndQuota) {
 }
 
 }  // namespace
+TEST(ClearDisc, ClearsExactlyTheDiscCvCircleDraws) {
+  // The detector's spacing discs are copied from cv::circle's rasterization; any
+  // sub-pixel centre, radius and clipping at the border must give its pixels exactly.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> x(-8.0, 88.0), y(-8.0, 68.0), radius(0.5, 14.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    const cv::Point2f p(static_cast<float>(x(rng)), static_cast<float>(y(rng)));
+    const double r = trial % 50 == 0 ? 10.0 : radius(rng);  // also many discs of one radius
+    cv::Mat ours(60, 80, CV_8UC1, cv::Scalar(255));
+    cv::Mat theirs = ours.clone();
+    clearDisc(ours, p, r);
+    cv::circle(theirs, cv::Point(static_cast<int>(std::lround(p.x * 16)), static_cast<int>(std::lround(p.y * 16))),
+               static_cast<int>(std::lround(r * 16)), cv::Scalar(0), cv::FILLED, cv::LINE_8, 4);
+    ASSERT_EQ(cv::countNonZero(ours != theirs), 0) << "centre " << p << " radius " << r;
+  }
+}
+
 }  // namespace ssf

@@ -117,6 +117,39 @@ TEST(KltAnchorRefinement, AffinePatchRecoversAKnownScaleAndShift) {
   EXPECT_NEAR(fit.A(1, 0), 0.0, 0.03);
 }
 
+TEST(KltAnchorRefinement, AReusedTemplateFitsAsTheOneOffRefinement) {
+  // The tracker builds a track's template once and refines against it every frame: the
+  // fit must be the one-off refinement's, frame after frame, and fail where it fails.
+  const cv::Mat world = test::texturedImage(kWidth, kHeight, 12, 1.5);
+  const Eigen::Vector2d p(140.6, 100.2);
+  const AffineRefinementOptions options;
+  const AffineTemplate patch = makeAffineTemplate(world, p, options.half_window_px);
+  ASSERT_TRUE(patch.ok);
+  for (int k = 1; k <= 4; ++k) {
+    const double s = 1.0 + 0.04 * k;
+    const Eigen::Vector2d shift(1.1 * k, -0.7 * k);
+    const cv::Mat M = (cv::Mat_<double>(2, 3) << s, 0, (1 - s) * p.x() + shift.x(), 0, s, (1 - s) * p.y() + shift.y());
+    cv::Mat image;
+    cv::warpAffine(world, image, M, world.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT_101);
+    AffinePatch guess;
+    guess.centre = p + shift + Eigen::Vector2d(0.5, 0.4);
+    const AffinePatch reused = refineAffinePatch(patch, image, guess, options);
+    const AffinePatch one_off = refineAffinePatch(world, p, image, guess, options);
+    ASSERT_EQ(reused.ok, one_off.ok) << "frame " << k;
+    EXPECT_TRUE(reused.ok) << "frame " << k;
+    EXPECT_LT((reused.centre - one_off.centre).norm(), 1e-9) << "frame " << k;
+    EXPECT_LT((reused.A - one_off.A).cwiseAbs().maxCoeff(), 1e-9) << "frame " << k;
+    EXPECT_NEAR(reused.rms_residual, one_off.rms_residual, 1e-9) << "frame " << k;
+  }
+  // A guess whose window crosses the image edge fails in both forms.
+  AffinePatch edge;
+  edge.centre = Eigen::Vector2d(2.0, 50.0);
+  EXPECT_FALSE(refineAffinePatch(patch, world, edge, options).ok);
+  EXPECT_FALSE(refineAffinePatch(world, p, world, edge, options).ok);
+  // A template whose window leaves the anchor image is not usable.
+  EXPECT_FALSE(makeAffineTemplate(world, Eigen::Vector2d(1.0, 1.0), options.half_window_px).ok);
+}
+
 TEST(KltAnchorRefinement, DropsTracksWhoseAnchorPatchDisagrees) {
   // From frame 2 on, a region shows unrelated texture: the frame-to-frame flow there may
   // lock on something, the anchor patch (frame 0) cannot match it.

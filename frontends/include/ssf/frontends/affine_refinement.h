@@ -5,6 +5,9 @@
 // (and a translation-only match against an old patch) is biased when the patch scales or
 // shears as the camera moves (the window's texture is not centred on the corner), and the
 // bias adds up along a track; estimating A removes it (KltTracker's anchor refinement).
+#include <vector>
+
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
@@ -24,8 +27,26 @@ struct AffinePatch {
   bool ok = false;                                   ///< converged, inside the image, deformation within bounds
 };
 
-/// Refines `guess` (centre and A, e.g. the frame-to-frame result and the track's last A).
-/// `anchor` and `image` are CV_8UC1.
+/// The anchor's half of the fit: in the inverse compositional form it depends on the
+/// anchor patch alone, so a tracker builds it once per anchor and reuses it every frame.
+struct AffineTemplate {
+  int half_window_px = 0;
+  std::vector<double> values;      ///< anchor intensities on the (2 h + 1)^2 window, row-major [grey levels]
+  std::vector<double> gradient;    ///< their central differences, (x, y) per pixel [grey levels / px]
+  Eigen::LDLT<Eigen::Matrix<double, 6, 6>> hessian;  ///< Gauss-Newton Hessian of the warp parameters
+  bool ok = false;  ///< false when the window leaves the anchor image or the Hessian is singular
+};
+
+/// The template of the window of half size `half_window_px` around `anchor_uv` in
+/// `anchor` (CV_8UC1).
+AffineTemplate makeAffineTemplate(const cv::Mat& anchor, const Eigen::Vector2d& anchor_uv, int half_window_px);
+
+/// Refines `guess` (centre and A, e.g. the frame-to-frame result and the track's last A)
+/// against a template built with options.half_window_px. `image` is CV_8UC1.
+AffinePatch refineAffinePatch(const AffineTemplate& patch, const cv::Mat& image, const AffinePatch& guess,
+                              const AffineRefinementOptions& options);
+
+/// The same for a one-off match: builds the template and refines.
 AffinePatch refineAffinePatch(const cv::Mat& anchor, const Eigen::Vector2d& anchor_uv, const cv::Mat& image,
                               const AffinePatch& guess, const AffineRefinementOptions& options);
 

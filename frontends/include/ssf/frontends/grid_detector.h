@@ -24,6 +24,10 @@ struct DetectionGrid {
   int cellOf(const cv::Point2f& p) const;
 };
 
+/// Zeroes the pixels of `mask` (CV_8UC1) in the filled disc of `radius` around `p`, exactly
+/// as cv::circle draws it with 4 fractional bits [px].
+void clearDisc(cv::Mat& mask, const cv::Point2f& p, double radius);
+
 /// At most `budget` new corners of `gray` (CV_8UC1), searched only in cells holding fewer
 /// than grid.per_cell of `existing`, at least options.min_distance_px from `existing` and
 /// from each other, and options.border_px from the image edge. The strongest are kept;

@@ -13,6 +13,7 @@
 // and away from the features kept, up to max_features.
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <utility>
 
 #include <opencv2/core/mat.hpp>
@@ -45,17 +46,26 @@ class KltTracker final : public FeatureTracker {
     std::uint64_t frame = 0;  ///< frame_index_ of the anchor frame
     cv::Point2f uv;           ///< the track's position there [px]
     Eigen::Matrix2d A = Eigen::Matrix2d::Identity();  ///< last affine patch deformation (anchor_affine)
+    std::shared_ptr<const AffineTemplate> patch;      ///< built at the first affine refinement, then reused
   };
 
   /// Carries the previous features into `frame` (steps 3, 3b and 4), with their anchors.
   void continueTracks(const FlowPyramid& pyramid, TrackedFrame& frame, std::vector<TrackAnchor>& anchors) const;
-  /// Step 3b on the previous features `kept` (indices) whose frame-to-frame positions are
-  /// `points` (refined in place); returns the indices of `kept` that pass.
-  /// `deformations` gets the affine patch deformation of each kept track, `reanchor` 1
-  /// where the refinement failed and the track is kept at its frame-to-frame position.
-  std::vector<std::size_t> refineAgainstAnchors(const FlowPyramid& pyramid, const std::vector<std::size_t>& kept,
-                                                std::vector<cv::Point2f>& points, std::vector<Eigen::Matrix2d>& deformations,
-                                                std::vector<unsigned char>& reanchor, TrackingStats& stats) const;
+  /// Step 3b on the kept tracks' `anchors` (copies, updated: deformation and template)
+  /// whose frame-to-frame positions are `points` (refined in place); returns the indices
+  /// that pass. `reanchor` gets 1 where the refinement failed and the track is kept at its
+  /// frame-to-frame position.
+  std::vector<std::size_t> refineAgainstAnchors(const FlowPyramid& pyramid, std::vector<TrackAnchor>& anchors,
+                                                std::vector<cv::Point2f>& points, std::vector<unsigned char>& reanchor,
+                                                TrackingStats& stats) const;
+  /// The affine refinement of one track against its anchor frame's image; false where it fails.
+  bool refineAffine(const cv::Mat& anchor_image, const cv::Mat& image, TrackAnchor& anchor, cv::Point2f& point) const;
+  /// Translation-only LK of the tracks `group` (indices of `anchors`) against their common
+  /// anchor frame; 1 where it passes.
+  std::vector<unsigned char> refineTranslation(const FlowPyramid& anchor, const FlowPyramid& pyramid,
+                                               const std::vector<std::size_t>& group,
+                                               const std::vector<TrackAnchor>& anchors,
+                                               std::vector<cv::Point2f>& points) const;
   const FlowPyramid* anchorPyramid(std::uint64_t frame) const;
   /// Adds new features to `frame` (step 5).
   void detectNew(const cv::Mat& image, TrackedFrame& frame);
