@@ -6,6 +6,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs video calib3d features2d)
+# libdeflate: the fast path of grayscale PNG decoding (datasets/include/ssf/datasets/gray_png.h).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(libdeflate REQUIRED IMPORTED_TARGET libdeflate)
 
 # BLAS fix (DESIGN §7). Debian's Ceres imports a static libceres.a whose link
 # interface hard-codes ATLAS; in a binary that also links libtorch, torch's

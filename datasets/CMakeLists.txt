@@ -2,6 +2,7 @@
 ssf_add_library(NAME datasets
   SOURCES
     src/camera_stream.cpp
+    src/gray_png.cpp
     src/csv_reader.cpp
     src/atomic_output.cpp
     src/trajectory.cpp
@@ -16,4 +17,4 @@ ssf_add_library(NAME datasets
     src/image_view.cpp
     src/imu_limits.cpp
   LINK_PUBLIC ssf::estimator opencv_core
-  LINK_PRIVATE opencv_imgcodecs yaml-cpp)
+  LINK_PRIVATE opencv_imgcodecs yaml-cpp PkgConfig::libdeflate)

@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libceres-dev libsuitesparse-dev libgoogle-glog-dev libgflags-dev
-  libopencv-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libopencv-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libdeflate-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev
   libopenblas0-openmp libopenblas-openmp-dev libtcmalloc-minimal4

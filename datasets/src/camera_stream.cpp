@@ -1,11 +1,30 @@
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "ssf/datasets/gray_png.h"
 #include "ssf/datasets/sequence.h"
 #include "ssf/estimator/input_error.h"
 
 namespace ssf {
+namespace {
+
+// A grayscale load takes the fast path for 8-bit gray PNGs (gray_png.h) and OpenCV for
+// everything else, with the same result.
+cv::Mat readImage(const std::string& path, bool color) {
+  if (!color) {
+    std::ifstream file(path, std::ios::binary);
+    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    if (std::optional<cv::Mat> image = decodeGrayPng(bytes.data(), bytes.size())) return *image;
+  }
+  return cv::imread(path, color ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);
+}
+
+}  // namespace
 
 cv::Mat CameraStream::loadImage(std::size_t i, bool color) const {
   if (i >= frames.size()) {
@@ -14,7 +33,7 @@ cv::Mat CameraStream::loadImage(std::size_t i, bool color) const {
   const std::string& path = frames[i].image_path;
   if (!std::filesystem::exists(path)) throw InputError(path, 0, "", "image listed but absent");
   // The flags fix the channels (1 gray, 3 BGR) and the depth (8 bits) whatever the file holds.
-  cv::Mat image = cv::imread(path, color ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);
+  cv::Mat image = readImage(path, color);
   if (image.empty()) throw InputError(path, 0, "", "image could not be decoded (truncated or not an image?)");
   // Intrinsics are in pixels of the calibrated size: any other size would be used
   // with the wrong camera model without a word.

@@ -27,3 +27,11 @@ ssf_add_gtest(NAME datasets_csv_reader_test
   SOURCES csv_reader_test.cpp
   LINK ssf::datasets
   LABELS datasets unit)
+
+# The grayscale PNG fast path against OpenCV's decoder (an independent zlib encoder
+# writes every filter type).
+find_package(ZLIB REQUIRED)
+ssf_add_gtest(NAME datasets_gray_png_test
+  SOURCES gray_png_test.cpp
+  LINK ssf::datasets opencv_core opencv_imgcodecs opencv_imgproc ZLIB::ZLIB
+  LABELS datasets unit)
