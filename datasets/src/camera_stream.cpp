@@ -17,9 +17,16 @@ namespace {
 // everything else, with the same result.
 cv::Mat readImage(const std::string& path, bool color) {
   if (!color) {
-    std::ifstream file(path, std::ios::binary);
-    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-    if (std::optional<cv::Mat> image = decodeGrayPng(bytes.data(), bytes.size())) return *image;
+    thread_local std::vector<std::uint8_t> bytes;  // reused: a frame's file is the next one's size
+    std::ifstream file(path, std::ios::binary | std::ios::ate);
+    const std::streamoff size = file ? static_cast<std::streamoff>(file.tellg()) : -1;
+    if (size > 0) {
+      bytes.resize(static_cast<std::size_t>(size));
+      file.seekg(0);
+      if (file.read(reinterpret_cast<char*>(bytes.data()), size)) {
+        if (std::optional<cv::Mat> image = decodeGrayPng(bytes.data(), bytes.size())) return *image;
+      }
+    }
   }
   return cv::imread(path, color ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);
 }

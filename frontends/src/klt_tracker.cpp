@@ -309,7 +309,9 @@ TrackedFrame KltTracker::track(TimestampNs t_ns, const cv::Mat& gray) {
   TrackedFrame frame;
   frame.t_ns = t_ns;
   const cv::Mat image = preprocess(gray);
-  FlowPyramid pyramid = buildFlowPyramid(image, options_);
+  FlowPyramid pyramid = std::move(spare_pyramid_);
+  spare_pyramid_.clear();
+  buildFlowPyramidInto(image, options_, pyramid);
   std::vector<TrackAnchor> anchors;
   if (has_previous_) continueTracks(pyramid, frame, anchors);
   detectNew(image, frame);
@@ -319,17 +321,24 @@ TrackedFrame KltTracker::track(TimestampNs t_ns, const cv::Mat& gray) {
                                   Eigen::Matrix2d::Identity(), nullptr});
   }
 
+  FlowPyramid released;  // no longer referred to once this frame's pyramid is the previous one
   if (options_.anchor_refinement) {
     // Keep this frame's pyramid (the cv::Mat headers share pixels) and every older one an
     // anchor still refers to.
     anchor_pyramids_.emplace_back(frame_index_, pyramid);
     std::uint64_t oldest = frame_index_;
     for (const TrackAnchor& a : anchors) oldest = std::min(oldest, a.frame);
-    while (!anchor_pyramids_.empty() && anchor_pyramids_.front().first < oldest) anchor_pyramids_.pop_front();
+    while (!anchor_pyramids_.empty() && anchor_pyramids_.front().first < oldest) {
+      released = std::move(anchor_pyramids_.front().second);
+      anchor_pyramids_.pop_front();
+    }
+  } else {
+    released = std::move(previous_pyramid_);
   }
   has_previous_ = true;
   previous_t_ns_ = t_ns;
   previous_pyramid_ = std::move(pyramid);
+  spare_pyramid_ = std::move(released);
   previous_features_ = frame.features;
   previous_anchors_ = std::move(anchors);
   ++frame_index_;

@@ -18,12 +18,16 @@ cv::TermCriteria termination(const KltOptions& options) {
 
 FlowPyramid buildFlowPyramid(const cv::Mat& gray, const KltOptions& options) {
   FlowPyramid pyramid;
+  buildFlowPyramidInto(gray, options, pyramid);
+  return pyramid;
+}
+
+void buildFlowPyramidInto(const cv::Mat& gray, const KltOptions& options, FlowPyramid& pyramid) {
   // tryReuseInputImage = false: the pyramid is kept for the next frame, so it must not
   // alias a buffer the caller may overwrite.
   cv::buildOpticalFlowPyramid(gray, pyramid, windowOf(options), options.lk_pyramid_levels,
                               /*withDerivatives=*/true, cv::BORDER_REFLECT_101, cv::BORDER_CONSTANT,
                               /*tryReuseInputImage=*/false);
-  return pyramid;
 }
 
 FlowResult trackPyramidalLk(const FlowPyramid& from, const FlowPyramid& to, const std::vector<cv::Point2f>& points,

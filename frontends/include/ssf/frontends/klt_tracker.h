@@ -82,6 +82,7 @@ class KltTracker final : public FeatureTracker {
   std::vector<TrackAnchor> previous_anchors_;  ///< aligned with previous_features_
   /// Pyramids of the frames that anchors refer to, oldest first (at most anchor_max_age_frames + 1).
   std::deque<std::pair<std::uint64_t, FlowPyramid>> anchor_pyramids_;
+  FlowPyramid spare_pyramid_;  ///< a pyramid no frame refers to any more: the next one's buffers
   std::uint64_t frame_index_ = 0;  ///< frames tracked so far
   TrackId next_id_ = 0;
 };

@@ -17,6 +17,11 @@ using FlowPyramid = std::vector<cv::Mat>;
 /// The pyramid owns its pixels (it does not alias `gray`).
 FlowPyramid buildFlowPyramid(const cv::Mat& gray, const KltOptions& options);
 
+/// The same into `pyramid`, whose buffers are reused where their sizes match (a pyramid
+/// of a frame no longer needed: allocating fresh pages every frame cost a twentieth of
+/// the tracker). `pyramid` must not share its pixels with any other pyramid.
+void buildFlowPyramidInto(const cv::Mat& gray, const KltOptions& options, FlowPyramid& pyramid);
+
 struct FlowResult {
   std::vector<cv::Point2f> points;  ///< tracked positions in `to` [px]
   std::vector<unsigned char> ok;    ///< 1 where LK converged, 0 where it failed
