@@ -93,7 +93,7 @@ sliding_window:
     min_frames: 5
     min_features: 20               # seen in at least min_observations frames
     min_observations: 4
-    min_disparity_px: 10           # mean track motion over the window, less is too little parallax
+    min_parallax_deg: 1.25         # mean angle a track's ray turns over the window, less is too little parallax
     max_gravity_error: 2           # the linear solution's |g| off by more: the window disagrees [m/s^2]
     max_reprojection_rms_px: 2     # after refinement, more: the window disagrees
     pixel_std_px: 1                # tracking noise for the start's own uncertainty

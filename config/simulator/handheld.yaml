@@ -15,7 +15,7 @@ camera:
   rate_hz: 10.0
   position_B: [0.02, 0.0, 0.01]
   rpy_deg: [0.0, 0.0, 0.0]
-  time_offset_s: 0.0
+  time_offset_ns: 0
   color: false
 imu:
   rate_hz: 100.0

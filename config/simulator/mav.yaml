@@ -15,7 +15,7 @@ camera:
   rate_hz: 20.0
   position_B: [0.05, -0.02, 0.0]  # camera centre in the body (IMU) frame [m]
   rpy_deg: [0.0, 0.0, 0.0]        # rotation away from the forward-looking mount [deg]
-  time_offset_s: 0.0              # td: t_imu = t_cam + td [s]
+  time_offset_ns: 0               # td: t_imu = t_cam + td [ns]
   color: false
 imu:
   rate_hz: 200.0

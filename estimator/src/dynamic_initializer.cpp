@@ -354,14 +354,15 @@ double refine(const Tracks& tracks, const std::vector<Preintegrated>& motion, co
   return current.residuals > 0 ? std::sqrt(current.squared_px / current.residuals) : 0.0;
 }
 
-/// Mean image motion of the tracks with enough observations, first to last [px]
-/// (rotation included: a pure rotation passes, the gravity check then refuses it).
-double trackDisparityPx(const Tracks& tracks, double focal_px, int min_observations) {
+/// Mean angle between the first and last rays of the tracks with enough observations
+/// [rad] (rotation included: a pure rotation passes, the gravity check then refuses it).
+double trackParallaxRad(const Tracks& tracks, int min_observations) {
   double sum = 0.0;
   int n = 0;
   for (const auto& [id, observations] : tracks) {
     if (static_cast<int>(observations.size()) < min_observations) continue;
-    sum += focal_px * (observations.back().xy - observations.front().xy).norm();
+    const Eigen::Vector3d first = observations.front().xy.homogeneous(), last = observations.back().xy.homogeneous();
+    sum += std::atan2(first.cross(last).norm(), first.dot(last));
     ++n;
   }
   return n > 0 ? sum / n : 0.0;
@@ -389,10 +390,10 @@ DynamicInitResult initializeDynamic(const std::vector<ImuSample>& imu, const std
     times.push_back(frames[k].t_ns);
     for (const FeatureObservation& o : frames[k].observations) tracks[o.id].push_back({k, o.xy});
   }
-  const double disparity = trackDisparityPx(tracks, focal_px, options.min_observations);
-  if (!(disparity >= options.min_disparity_px)) {
+  const double parallax_deg = trackParallaxRad(tracks, options.min_observations) * 180.0 / M_PI;
+  if (!(parallax_deg >= options.min_parallax_deg)) {
     std::ostringstream why;
-    why << "too little parallax: " << disparity << " px < " << options.min_disparity_px;
+    why << "too little parallax: " << parallax_deg << " deg < " << options.min_parallax_deg << " deg";
     result.reason = why.str();
     return result;
   }

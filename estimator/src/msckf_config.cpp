@@ -82,7 +82,7 @@ std::vector<Field> fields(MsckfEstimatorOptions& o) {
       i("dynamic_init.min_frames", &o.dynamic_init.min_frames, 3),
       i("dynamic_init.min_features", &o.dynamic_init.min_features, 1),
       i("dynamic_init.min_observations", &o.dynamic_init.min_observations, 2),
-      d("dynamic_init.min_disparity_px", &o.dynamic_init.min_disparity_px, 0.0),
+      d("dynamic_init.min_parallax_deg", &o.dynamic_init.min_parallax_deg, 0.0),
       d("dynamic_init.max_gravity_error", &o.dynamic_init.max_gravity_error, 1e-6),
       d("dynamic_init.max_reprojection_rms_px", &o.dynamic_init.max_reprojection_rms_px, 1e-6),
       d("dynamic_init.pixel_std_px", &o.dynamic_init.pixel_std_px, 1e-6),
@@ -123,7 +123,7 @@ MsckfEstimatorOptions msckfOptionsFor(const RigCalibration& rig) {
   MsckfEstimatorOptions msckf;
   msckf.filter.imu_noise = rig.imu.noise;
   msckf.filter.T_B_C = rig.camera.T_B_C;
-  msckf.filter.time_offset_s = nsToSeconds(rig.camera.time_offset_ns);
+  msckf.filter.time_offset_ns = rig.camera.time_offset_ns;
   msckf.filter.focal_length_px = 0.5 * (rig.camera.intrinsics.fx + rig.camera.intrinsics.fy);
   return msckf;
 }

@@ -118,7 +118,7 @@ bool MsckfEstimator::tryStaticInit() {
 }
 
 bool MsckfEstimator::tryDynamicInit() {
-  const TimestampNs td_ns = secondsToNs(options_.filter.time_offset_s);
+  const TimestampNs td_ns = options_.filter.time_offset_ns;
   std::vector<DynamicInitFrame> frames;
   for (const auto& [t_ns, observations] : init_frames_) frames.push_back({t_ns + td_ns, observations});
   const DynamicInitResult init = initializeDynamic(init_buffer_, frames, options_.filter.T_B_C,

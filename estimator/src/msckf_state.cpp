@@ -16,7 +16,7 @@ void applyFirstEstimateTransition(const ImuState& x0, const ImuState& x1, ImuTra
 MsckfState::MsckfState(const ImuState& imu_state, const MsckfOptions& options, double variance_scale)
     : imu(imu_state),
       T_B_C(options.T_B_C),
-      td_s(options.time_offset_s),
+      td_s(nsToSeconds(options.time_offset_ns)),
       estimate_extrinsic_(options.estimate_extrinsic),
       estimate_time_offset_(options.estimate_time_offset) {
   using I = ImuErrorIndex;

@@ -60,7 +60,7 @@ Association associate(const Trajectory& ground_truth, const Trajectory& estimate
   Association result;
   result.estimate_count = estimate.size();
   result.ground_truth_count = ground_truth.size();
-  const TimestampNs offset_ns = secondsToNs(options.estimate_time_offset_s);
+  const TimestampNs offset_ns = options.estimate_time_offset_ns;
   for (std::size_t i = 0; i < estimate.size(); ++i) {
     const TimestampNs t = estimate[i].t_ns + offset_ns;
     const std::optional<SE3> gt = groundTruthAt(ground_truth, t, options);
@@ -75,7 +75,7 @@ Association associate(const Trajectory& ground_truth, const Trajectory& estimate
     std::snprintf(tolerance, sizeof(tolerance),
                   "; tolerance %.4g s, interpolation %s (gaps up to %.4g s), estimate offset %.6g s", 
                   options.max_time_difference_s, options.interpolate ? "on" : "off", options.max_interpolation_gap_s,
-                  options.estimate_time_offset_s);
+                  nsToSeconds(options.estimate_time_offset_ns));
     throw InputError(estimate_description.name, 0, "timestamp",
                      (result.size() == 0 ? std::string("no estimate pose") : std::string("only one estimate pose")) +
                          " matches the ground truth in time: ground truth " +

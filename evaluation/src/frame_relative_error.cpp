@@ -37,7 +37,7 @@ std::vector<std::optional<SE3>> posesAtTimes(const Trajectory& trajectory, const
   probe.reserve(times_ns.size());
   for (const TimestampNs t : times_ns) probe.push_back({t + time_offset_ns, SE3()});
   AssociationOptions lookup = options;
-  lookup.estimate_time_offset_s = 0.0;
+  lookup.estimate_time_offset_ns = 0;
   try {
     const Association a = associate(trajectory, probe, lookup);
     for (std::size_t i = 0; i < a.size(); ++i) poses[a.est_index[i]] = a.T_W_B_gt[i];

@@ -50,7 +50,7 @@ evaluation::EvaluationResult evaluateRun(const RunSpec& run, const Experiment& e
     for (FrameLabel& l : *labels) l.t_ns += td;
   }
   evaluation::EvaluationOptions options = experiment.evaluation;
-  options.association.estimate_time_offset_s = nsToSeconds(td);
+  options.association.estimate_time_offset_ns = td;
   evaluation::EvaluationResult result = evaluation::evaluate(ground_truth, estimate, options, labels);
   // The paper's per-frame table at the camera frame times, missing frames counted.
   out.frame_errors = evaluation::frameRelativeErrors(ground_truth, estimate, cameraFrameTimes(sequence),
@@ -83,7 +83,7 @@ report::RunFigureData runFigures(const RunSpec& run, const RunRecord& record, co
   figures.pair_translation_error = f2f->translation;
   if (record.has_measurements && std::filesystem::exists(run.dir / "measurements.csv")) {
     evaluation::MaskAnalysisOptions mask_options;
-    mask_options.association.estimate_time_offset_s = nsToSeconds(sequence.cameras.front().calibration.time_offset_ns);
+    mask_options.association.estimate_time_offset_ns = sequence.cameras.front().calibration.time_offset_ns;
     std::vector<FrameLabel> camera_labels;
     if (run.degradation) camera_labels = readLabelsCsv(run.dir / "labels.csv");
     figures.masks = evaluation::analyzeMasks(evaluation::readRelativePoseCsv(run.dir / "measurements.csv"),

@@ -42,7 +42,7 @@ Simulation::Simulation(const SimulationConfig& config) : config_(config) {
   camera.calibration.intrinsics = renderer_->camera().intrinsics();
   camera.calibration.T_B_C = cameraExtrinsic(config_.camera);
   camera.calibration.rate_hz = config_.camera.rate_hz;
-  camera.calibration.time_offset_ns = secondsToNs(config_.camera.time_offset_s);
+  camera.calibration.time_offset_ns = config_.camera.time_offset_ns;
   // Camera stamps on a regular grid of the camera clock, kept where the scene time they
   // show (t_cam + td) lies inside the trajectory.
   const TimestampNs period_ns = secondsToNs(1.0 / config_.camera.rate_hz);

@@ -48,6 +48,13 @@ class Section {
     *field = static_cast<int>(value);
   }
 
+  void read(const std::string& key, std::int64_t* field, std::int64_t lo, std::int64_t hi) {
+    double value = static_cast<double>(*field);  // exact: the bounds are far below 2^53
+    read(key, &value, static_cast<double>(lo), static_cast<double>(hi));
+    if (value != std::floor(value)) failKey(key, "must be an integer");
+    *field = static_cast<std::int64_t>(value);
+  }
+
   void read(const std::string& key, bool* field) {
     const YAML::Node v = take(key);
     if (!v) return;
@@ -173,7 +180,7 @@ void readCamera(Section s, CameraOptions* c) {
   s.read("rate_hz", &c->rate_hz, 0.1, 1000.0);
   s.read("position_B", &c->position_B, -10.0, 10.0);
   s.read("rpy_deg", &c->rpy_deg, -180.0, 180.0);
-  s.read("time_offset_s", &c->time_offset_s, -1.0, 1.0);
+  s.read("time_offset_ns", &c->time_offset_ns, std::int64_t{-1'000'000'000}, std::int64_t{1'000'000'000});
   s.read("color", &c->color);
   s.finish();
 }

@@ -19,7 +19,7 @@ namespace {
 /// The frames of [t0, t0 + window) on the IMU clock.
 std::vector<DynamicInitFrame> window(const test::FeatureSimulation& sim, double t0_s, double window_s) {
   std::vector<DynamicInitFrame> frames;
-  const TimestampNs td = secondsToNs(sim.options().time_offset_s);
+  const TimestampNs td = sim.options().time_offset_ns;
   for (const test::SimFrame& f : sim.frames()) {
     const double t = nsToSeconds(f.t_ns + td);
     if (!f.missing && t >= t0_s && t <= t0_s + window_s + 1e-9) frames.push_back({f.t_ns + td, f.observations});

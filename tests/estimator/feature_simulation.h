@@ -51,7 +51,7 @@ struct FeatureSimOptions {
   double wall_height_m = 4.0;       ///< [m]
   double outlier_fraction = 0.0;    ///< share of new tracks that slide off their landmark
   double outlier_slide_px = 4.0;    ///< outlier drift per frame [px]
-  double time_offset_s = 0.0;       ///< true td: frames are stamped t_cam = t_imu - td [s]
+  TimestampNs time_offset_ns = 0;   ///< true td: frames are stamped t_cam = t_imu - td [ns]
   std::vector<int> missing_frames;  ///< frame indices delivered without image
   double imu_gap_start_s = -1.0;    ///< IMU samples in [start, end) removed (gap) [s]
   double imu_gap_end_s = -1.0;
@@ -229,7 +229,7 @@ class FeatureSimulation {
     for (int f = 0; f < count; ++f) {
       SimFrame frame;
       const double t_imu = (f + 1) * dt;
-      frame.t_ns = secondsToNs(t_imu - options_.time_offset_s);
+      frame.t_ns = secondsToNs(t_imu) - options_.time_offset_ns;
       const SimTrajectory::Sample s = SimTrajectory::at(t_imu);
       const SE3 T_C_W = (SE3(Eigen::Matrix3d(s.R_W_B), s.p) * T_B_C_).inverse();
       if (missing.count(f)) {

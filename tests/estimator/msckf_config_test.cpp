@@ -36,7 +36,7 @@ TEST(MsckfConfig, CalibrationFillsTheSensorValues) {
   rig.imu.noise.gyro_noise_density = 3e-4;
   const MsckfEstimatorOptions options = msckfOptionsFor(rig);
   EXPECT_DOUBLE_EQ(options.filter.focal_length_px, 405.0);
-  EXPECT_DOUBLE_EQ(options.filter.time_offset_s, -0.0025);
+  EXPECT_EQ(options.filter.time_offset_ns, -2'500'000);
   EXPECT_EQ(options.filter.T_B_C.translation(), rig.camera.T_B_C.translation());
   EXPECT_DOUBLE_EQ(options.filter.imu_noise.gyro_noise_density, 3e-4);
 }

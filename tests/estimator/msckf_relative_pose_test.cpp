@@ -100,7 +100,7 @@ class GroundTruthRelativePoses final : public RelativePoseSource {
     has_previous_ = true;
     previous_t_ns_ = frame.t_ns;
     if (!have_previous) return std::nullopt;
-    const double td = sim_.options().time_offset_s;
+    const double td = nsToSeconds(sim_.options().time_offset_ns);
     const SE3 T_prev = sim_.trueState(previous + secondsToNs(td)).pose();
     const SE3 T_curr = sim_.trueState(frame.t_ns + secondsToNs(td)).pose();
     Vector6d noise;

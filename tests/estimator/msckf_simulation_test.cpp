@@ -141,7 +141,7 @@ TEST(MsckfFilter, DropsNonFiniteAndOutOfOrderImuSamples) {
 // Online time-offset calibration: frames stamped 8 ms early are recovered.
 TEST(MsckfSimulation, EstimatesTimeOffsetOnline) {
   FeatureSimOptions sim_options = shortRun(11, 20.0);
-  sim_options.time_offset_s = 0.008;
+  sim_options.time_offset_ns = 8'000'000;
   const FeatureSimulation sim(sim_options);
   MsckfOptions options = test::simulationFilterOptions(sim);
   options.estimate_time_offset = true;
@@ -174,13 +174,13 @@ TEST(MsckfSimulation, EstimatesExtrinsicOnline) {
 // periods) is estimated, so frames wait for the IMU to reach t_cam + td.
 TEST(MsckfEstimator, RunsThroughTheRunnerWithFrontendFunction) {
   FeatureSimOptions sim_options = shortRun(13, 15.0);
-  sim_options.time_offset_s = 0.012;
+  sim_options.time_offset_ns = 12'000'000;
   sim_options.missing_frames = {40, 41, 120};
   const FeatureSimulation sim(sim_options);
   MsckfEstimatorOptions options;
   options.filter = test::simulationFilterOptions(sim);
   options.filter.estimate_time_offset = true;
-  options.filter.time_offset_s = 0.010;
+  options.filter.time_offset_ns = 10'000'000;
   options.filter.initial_std.time_offset_s = 0.005;
   MsckfEstimator estimator(options, [&](const FrameInput& frame) { return sim.frames()[frame.index].observations; });
   RunnerInput input;

@@ -29,7 +29,7 @@ using test::simOptions;
 
 RunResult run(const FeatureSimulation& sim, SlidingWindowEstimator& estimator, const SE3& start_error = SE3()) {
   RunnerInput input = test::simulationRunnerInput(sim);
-  const TimestampNs td_ns = secondsToNs(sim.options().time_offset_s);
+  const TimestampNs td_ns = sim.options().time_offset_ns;
   input.ground_truth_state = [&sim, td_ns, start_error](TimestampNs t_cam) {
     ImuState s = sim.trueState(t_cam + td_ns);
     s.q_W_B = start_error.rotation() * s.q_W_B;

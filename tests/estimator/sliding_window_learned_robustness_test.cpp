@@ -227,7 +227,7 @@ class CorrelatedNetworkSource final : public RelativePoseSource {
 /// paper's per-frame metric, which the network's slow error enters directly (the absolute
 /// drift it causes is not observable to an IMU and a relative-pose measurement alone).
 double meanPairTranslationError(const FeatureSimulation& sim, const Trajectory& trajectory) {
-  const TimestampNs td_ns = secondsToNs(sim.options().time_offset_s);
+  const TimestampNs td_ns = sim.options().time_offset_ns;
   double sum = 0.0;
   for (std::size_t k = 1; k < trajectory.size(); ++k) {
     const SE3 truth_prev = sim.trueState(trajectory[k - 1].t_ns + td_ns).pose();

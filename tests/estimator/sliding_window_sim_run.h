@@ -25,7 +25,7 @@ class GroundTruthReplaySource final : public RelativePoseSource {
   std::string name() const override { return "ground-truth-replay"; }
   void feedImu(const ImuSample&) override { ++samples_since_frame_; }
   std::optional<RelativePoseMeasurement> feedFrame(const FrameInput& frame) override {
-    const TimestampNs td_ns = secondsToNs(sim_.options().time_offset_s);
+    const TimestampNs td_ns = sim_.options().time_offset_ns;
     const SE3 T_W_curr = sim_.trueState(frame.t_ns + td_ns).pose();
     std::optional<RelativePoseMeasurement> out;
     if (previous_) {
@@ -65,7 +65,7 @@ inline optimizer::SlidingWindowOptions slidingWindowSimulationOptions(const Feat
   options.mode = mode;
   options.imu_noise = sim.options().imu_noise;
   options.T_B_C = sim.T_B_C();
-  options.time_offset_s = sim.options().time_offset_s;
+  options.time_offset_ns = sim.options().time_offset_ns;
   options.visual.focal_length_px = sim.options().focal_px;
   options.visual.pixel_noise_px = sim.options().pixel_noise_px;
   // Iteration-bounded, not time-bounded: a wall-time budget makes results depend on the
@@ -89,7 +89,7 @@ inline RunnerInput simulationRunnerInput(const FeatureSimulation& sim) {
     image.data = &pixel;
     return image;
   };
-  const TimestampNs td_ns = secondsToNs(sim.options().time_offset_s);
+  const TimestampNs td_ns = sim.options().time_offset_ns;
   input.ground_truth_state = [&sim, td_ns](TimestampNs t_cam) {
     ImuState s = sim.trueState(t_cam + td_ns);
     return std::optional<ImuState>(s);
@@ -113,7 +113,7 @@ struct TrajectoryErrors {
 
 inline TrajectoryErrors trajectoryErrors(const FeatureSimulation& sim, const Trajectory& trajectory) {
   TrajectoryErrors e;
-  const TimestampNs td_ns = secondsToNs(sim.options().time_offset_s);
+  const TimestampNs td_ns = sim.options().time_offset_ns;
   double sum_p = 0.0, sum_r = 0.0;
   for (const StampedPose& pose : trajectory) {
     if (!pose.T_W_B.translation().allFinite() || !pose.T_W_B.rotation().coeffs().allFinite()) {

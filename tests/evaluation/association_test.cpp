@@ -76,7 +76,7 @@ TEST(Association, TimeOffsetIsAddedToTheEstimate) {
   const Trajectory gt = twoPoseGroundTruth();
   const Trajectory est = {{10 * kNsPerSecond, SE3()}, {10 * kNsPerSecond + 500'000'000, SE3()}};
   AssociationOptions options = wideGap();
-  options.estimate_time_offset_s = -10.0;
+  options.estimate_time_offset_ns = -10'000'000'000;
   const Association a = associate(gt, est, options);
   ASSERT_EQ(a.size(), 2u);
   EXPECT_NEAR((a.T_W_B_gt[1].translation() - Eigen::Vector3d(1, 2, 3)).norm(), 0.0, 1e-12);

@@ -49,7 +49,7 @@ SimulationConfig smallConfig(MotionProfile profile, std::uint64_t seed) {
   c.duration_s = 0.5;
   c.camera.width = 64;
   c.camera.height = 48;
-  c.camera.time_offset_s = 0.004;
+  c.camera.time_offset_ns = 4'000'000;
   c.imu.gyro_bias_initial_std = 0.01;
   return c;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli_values.h"
+#include "ssf/estimator/time.h"
 #include "commands.h"
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/datasets/trajectory.h"
@@ -215,8 +216,9 @@ Command registerEvaluate(CLI::App& app) {
   sub->add_option("--max-gap", e.association.max_interpolation_gap_s, "Longest ground-truth gap to interpolate [s]")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_flag("--nearest", options->nearest, "Nearest ground-truth sample instead of interpolation");
-  sub->add_option("--time-offset", e.association.estimate_time_offset_s, "Added to estimate stamps [s]")
-      ->capture_default_str();
+  sub->add_option_function<double>(
+      "--time-offset", [&e](double seconds) { e.association.estimate_time_offset_ns = secondsToNs(seconds); },
+      "Added to estimate stamps [s] (default 0)");
   sub->add_option("--kitti-lengths", e.kitti.segment_lengths_m, "KITTI segment lengths [m]")
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--kitti-step", e.kitti.step_frames, "KITTI: a segment start every N frames")

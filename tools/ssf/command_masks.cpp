@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ssf/estimator/time.h"
 #include "commands.h"
 #include "ssf/datasets/trajectory.h"
 #include "ssf/degradations/labels.h"
@@ -88,7 +89,7 @@ int runMasks(const MasksOptions& o) {
   evaluation::MaskAnalysisOptions options;
   options.angular = {o.angular_bins, o.angular_bin_width};
   options.linear = {o.linear_bins, o.linear_bin_width};
-  options.association.estimate_time_offset_s = o.time_offset_s;
+  options.association.estimate_time_offset_ns = secondsToNs(o.time_offset_s);
   const evaluation::MaskAnalysis analysis = evaluation::analyzeMasks(std::move(measurements), labels, gt, options);
 
   const std::filesystem::path out(o.out);

@@ -134,7 +134,7 @@ std::vector<Field> fields(SlidingWindowOptions& o) {
       i("dynamic_init.min_frames", &o.dynamic_init.min_frames),
       i("dynamic_init.min_features", &o.dynamic_init.min_features),
       i("dynamic_init.min_observations", &o.dynamic_init.min_observations),
-      d("dynamic_init.min_disparity_px", &o.dynamic_init.min_disparity_px),
+      d("dynamic_init.min_parallax_deg", &o.dynamic_init.min_parallax_deg),
       d("dynamic_init.max_gravity_error", &o.dynamic_init.max_gravity_error),
       d("dynamic_init.max_reprojection_rms_px", &o.dynamic_init.max_reprojection_rms_px),
       d("dynamic_init.pixel_std_px", &o.dynamic_init.pixel_std_px),
@@ -246,7 +246,7 @@ SlidingWindowOptions slidingWindowOptionsFor(const RigCalibration& rig) {
   SlidingWindowOptions options;
   options.imu_noise = rig.imu.noise;
   options.T_B_C = rig.camera.T_B_C;
-  options.time_offset_s = nsToSeconds(rig.camera.time_offset_ns);
+  options.time_offset_ns = rig.camera.time_offset_ns;
   options.visual.focal_length_px = 0.5 * (rig.camera.intrinsics.fx + rig.camera.intrinsics.fy);
   return options;
 }

@@ -93,7 +93,7 @@ void SlidingWindowEstimator::feedFrame(const FrameInput& frame) {
 }
 
 void SlidingWindowEstimator::processPending() {
-  const TimestampNs td_ns = secondsToNs(options_.time_offset_s);
+  const TimestampNs td_ns = options_.time_offset_ns;
   while (!pending_.empty() && imuCovers(pending_.front().t_cam_ns + td_ns)) {
     processFrame(pending_.front());   // by reference: processFrame never touches pending_
     pending_.pop_front();
@@ -101,7 +101,7 @@ void SlidingWindowEstimator::processPending() {
 }
 
 void SlidingWindowEstimator::processFrame(const PendingFrame& frame) {
-  const TimestampNs t_imu_ns = frame.t_cam_ns + secondsToNs(options_.time_offset_s);
+  const TimestampNs t_imu_ns = frame.t_cam_ns + options_.time_offset_ns;
   if (window_.empty()) {
     startFromInitialState(frame, t_imu_ns);
     return;
@@ -187,7 +187,7 @@ void SlidingWindowEstimator::startWindow(const ImuState& state, const PendingFra
   prior_.reset();
   starved_frames_ = 0;
   zero_velocity_.reset();
-  std::unique_ptr<WindowFrame> first = newFrame(frame, frame.t_cam_ns + secondsToNs(options_.time_offset_s));
+  std::unique_ptr<WindowFrame> first = newFrame(frame, frame.t_cam_ns + options_.time_offset_ns);
   first->setPose(state.pose());
   first->v() = state.v_W;
   first->bg() = state.gyro_bias;

@@ -67,7 +67,7 @@ std::optional<std::string> SlidingWindowEstimator::visualStarvation(const SolveR
 void SlidingWindowEstimator::recoverFromFailure(const PendingFrame& frame, const std::string& reason,
                                                 const std::optional<Eigen::Vector3d>& velocity_W) {
   diagnostics_.failures.push_back({frame.t_cam_ns, reason});
-  const TimestampNs t_imu_ns = frame.t_cam_ns + secondsToNs(options_.time_offset_s);
+  const TimestampNs t_imu_ns = frame.t_cam_ns + options_.time_offset_ns;
   ImuState state = last_good_ ? *last_good_ : ImuState{};
   if (velocity_W && velocity_W->allFinite()) state.v_W = *velocity_W;
   // Constant-velocity extrapolation: the IMU may be what failed.

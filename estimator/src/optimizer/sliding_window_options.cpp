@@ -115,7 +115,7 @@ std::optional<OptionProblem> findDynamicInitProblem(const DynamicInitOptions& d)
   for (double v : {d.max_gravity_error, d.max_reprojection_rms_px, d.pixel_std_px, d.attitude_std_rad, d.velocity_std_mps}) {
     if (!(v > 0.0)) return fail("max_gravity_error", "every bound and std must be > 0");
   }
-  if (!(d.min_disparity_px >= 0.0)) return fail("min_disparity_px", "must be >= 0");
+  if (!(d.min_parallax_deg >= 0.0)) return fail("min_parallax_deg", "must be >= 0");
   return std::nullopt;
 }
 

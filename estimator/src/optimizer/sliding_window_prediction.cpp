@@ -64,7 +64,7 @@ void SlidingWindowEstimator::trimImuBuffer() {
     keep_from = window_.back()->t_imu_ns;   // integration restarts at the newest frame
     if (!pending_.empty()) keep_from = std::min(keep_from, pending_.front().t_cam_ns);
   } else if (!pending_.empty()) {
-    keep_from = pending_.front().t_cam_ns + secondsToNs(options_.time_offset_s) - secondsToNs(0.5);
+    keep_from = pending_.front().t_cam_ns + options_.time_offset_ns - secondsToNs(0.5);
     if (init_state_) keep_from = std::min(keep_from, init_state_->t_ns);
   } else {
     keep_from = imu_.back().t_ns - secondsToNs(startWindowS() + 0.2);

@@ -14,7 +14,7 @@ double SlidingWindowEstimator::startWindowS() const {
 
 bool SlidingWindowEstimator::tryToStart(const PendingFrame& frame) {
   // The start window's tracks: the visual stillness vote and the dynamic problem.
-  const TimestampNs t_imu_ns = frame.t_cam_ns + secondsToNs(options_.time_offset_s);
+  const TimestampNs t_imu_ns = frame.t_cam_ns + options_.time_offset_ns;
   if (usesVisual() && !frame.image_missing) start_frames_.push_back({t_imu_ns, frame.observations});
   while (!start_frames_.empty() && nsToSeconds(t_imu_ns - start_frames_.front().t_ns) > startWindowS()) {
     start_frames_.pop_front();

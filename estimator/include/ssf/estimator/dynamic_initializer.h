@@ -38,8 +38,10 @@ struct DynamicInitOptions {
   int min_frames = 5;                ///< frames (with observations) in the window [-]
   int min_features = 20;             ///< features seen in at least min_observations frames [-]
   int min_observations = 4;          ///< observations of a feature for it to count [-]
-  double min_disparity_px = 10.0;    ///< mean feature motion first -> last frame: less is too little
-                                     ///< parallax for depth (a still platform: static init's job) [px]
+  double min_parallax_deg = 1.25;    ///< mean angle a feature's ray turns first -> last frame: less is
+                                     ///< too little parallax for depth (a still platform: static init's
+                                     ///< job). An angle, so one bound fits every resolution (10 px at
+                                     ///< EuRoC's 458 px focal) [deg]
   double max_gravity_error = 2.0;    ///< | |g of the linear solution| - 9.81 | above which the window disagrees [m/s^2]
   double max_reprojection_rms_px = 2.0;  ///< after refinement, above which the window disagrees [px]
   double pixel_std_px = 1.0;         ///< tracking noise assumed for the start's own uncertainty [px]
@@ -66,7 +68,7 @@ struct DynamicInitResult {
 };
 
 /// `frames` oldest first; `imu` must cover them. T_B_C: camera -> body; focal_px for the
-/// disparity test; gyro_bias subtracted from the gyroscope.
+/// image-unit weights; gyro_bias subtracted from the gyroscope.
 DynamicInitResult initializeDynamic(const std::vector<ImuSample>& imu, const std::vector<DynamicInitFrame>& frames,
                                     const SE3& T_B_C, double focal_px, const DynamicInitOptions& options,
                                     const Eigen::Vector3d& gyro_bias = Eigen::Vector3d::Zero());

@@ -77,7 +77,7 @@ struct MsckfRelativePoseOptions {
 struct MsckfOptions {
   ImuNoise imu_noise;                  ///< continuous-time IMU noise densities
   SE3 T_B_C;                           ///< camera -> body extrinsic (initial value when estimated)
-  double time_offset_s = 0.0;          ///< td, t_imu = t_cam + td (initial value when estimated) [s]
+  TimestampNs time_offset_ns = 0;      ///< td, t_imu = t_cam + td (initial value when estimated) [ns]
 
   int max_clones = 11;                 ///< sliding-window size (cloned poses) [-]
   int max_features_per_update = 60;    ///< features used per update, longest tracks first [-]

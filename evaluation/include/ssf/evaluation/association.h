@@ -22,7 +22,7 @@ struct AssociationOptions {
   bool interpolate = true;             ///< interpolate ground truth at estimate times; false: nearest sample
   double max_time_difference_s = 0.01; ///< [s] nearest-sample tolerance; also how far an estimate may lie outside the ground truth's first/last stamp
   double max_interpolation_gap_s = 0.25;  ///< [s] do not interpolate across ground-truth gaps longer than this
-  double estimate_time_offset_s = 0.0; ///< [s] added to every estimate stamp before matching (t_gt = t_est + offset)
+  TimestampNs estimate_time_offset_ns = 0; ///< [ns] added to every estimate stamp before matching (t_gt = t_est + offset)
 };
 
 /// Where a trajectory came from, for error messages.

@@ -57,7 +57,7 @@ std::vector<std::optional<SE3>> consecutiveRelativePoses(const std::vector<std::
 
 struct FrameErrorOptions {
   TimestampNs time_offset_ns = 0;        ///< [ns] td: the ground truth is looked up at t_cam + td
-  AssociationOptions ground_truth;       ///< interpolation of the ground truth (its estimate_time_offset_s is ignored; td is above)
+  AssociationOptions ground_truth;       ///< interpolation of the ground truth (its estimate_time_offset_ns is ignored; td is above)
   double estimate_tolerance_s = 0.001;   ///< [s] an estimate pose belongs to a frame time within this
 };
 

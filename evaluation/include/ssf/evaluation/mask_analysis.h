@@ -7,7 +7,7 @@
 // (optional) and the ground-truth body trajectory. A pair (k-1, k) carries the labels of
 // the frames after k-1 up to and including k (degradation_split.h spanMask). Its speeds
 // come from the ground truth interpolated at t_prev and t_curr (association.h; camera
-// stamps are shifted by the association's estimate_time_offset_s, i.e. td):
+// stamps are shifted by the association's estimate_time_offset_ns, i.e. td):
 //   angular speed = |log(R_W_B(prev)^T R_W_B(curr))| / dt   [deg/s in the outputs]
 //   linear speed  = |p_W_B(curr) - p_W_B(prev)| / dt         [m/s]
 // A selection rate is the mean of the per-pair rates over the pairs of a group; NaN
@@ -38,7 +38,7 @@ struct MaskAnalysisOptions {
   SpeedBinning angular;                  ///< bins of angular speed [deg/s]
   SpeedBinning linear;                   ///< bins of linear speed [m/s]
   TimestampNs label_tolerance_ns = 1'000'000;  ///< [ns] a frame stamp matches a label within this
-  AssociationOptions association;        ///< ground-truth interpolation (and td as estimate_time_offset_s)
+  AssociationOptions association;        ///< ground-truth interpolation (and td as estimate_time_offset_ns)
 };
 
 /// Ground-truth motion of one frame pair; NaN when the ground truth does not cover it.

@@ -17,7 +17,7 @@
 // Frames: body B = IMU, x forward, y left, z up (at rest B is level). The camera C
 // (x right, y down, z forward) looks along body x by default: R_B_C = [0 0 1; -1 0 0; 0 -1 0],
 // then rotated by camera.rpy_deg (roll-pitch-yaw about the body axes) and placed at
-// camera.position_B. Time: t_imu = t_cam + camera.time_offset_s; images are stamped in
+// camera.position_B. Time: t_imu = t_cam + camera.time_offset_ns; images are stamped in
 // the camera clock and rendered at the body pose of time t_cam + offset.
 #include <cstdint>
 #include <filesystem>
@@ -49,7 +49,7 @@ struct CameraOptions {
   double rate_hz = 20.0;               ///< frame rate [Hz]
   Eigen::Vector3d position_B = Eigen::Vector3d::Zero();  ///< camera centre in B [m]
   Eigen::Vector3d rpy_deg = Eigen::Vector3d::Zero();     ///< rotation of C away from the forward mount [deg]
-  double time_offset_s = 0.0;          ///< td: t_imu = t_cam + td [s]
+  TimestampNs time_offset_ns = 0;      ///< td: t_imu = t_cam + td [ns]
   bool color = false;                  ///< write BGR images instead of grayscale
 };
 

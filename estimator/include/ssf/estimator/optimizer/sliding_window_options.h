@@ -176,7 +176,7 @@ struct SlidingWindowOptions {
   // Sensors (filled from the dataset's calibration).
   ImuNoise imu_noise;
   SE3 T_B_C;                           ///< camera -> body
-  double time_offset_s = 0.0;          ///< td, t_imu = t_cam + td (fixed) [s]
+  TimestampNs time_offset_ns = 0;      ///< td, t_imu = t_cam + td (fixed) [ns]
 
   double max_imu_gap_s = 0.03;         ///< a larger hole between IMU samples is a missing IMU window [s]
   /// The unknown motion inside a bridged hole (imu_preintegration.h): the window's rotation /
