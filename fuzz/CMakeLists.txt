@@ -33,7 +33,7 @@ ssf_add_fuzzer(kitti_raw)
 ssf_add_fuzzer(euroc)
 ssf_add_fuzzer(sensor_yaml)
 ssf_add_fuzzer(gray_png)
-target_link_libraries(fuzz_gray_png PRIVATE opencv_imgcodecs opencv_core)
+target_link_libraries(fuzz_gray_png PRIVATE opencv_imgcodecs opencv_core PkgConfig::libdeflate)
 
 add_custom_target(ssf_fuzzers DEPENDS fuzz_csv_reader fuzz_trajectory fuzz_kitti_oxts fuzz_kitti_timestamps
                                       fuzz_kitti_calibration fuzz_kitti_raw fuzz_euroc fuzz_sensor_yaml
