@@ -34,6 +34,15 @@ struct GrayPngLayout {
   std::vector<std::uint8_t> compressed;
 };
 
+// Chunk type bytes are ASCII letters; libpng refuses a file with any other.
+bool isChunkType(const std::uint8_t* type) {
+  for (int i = 0; i < 4; ++i) {
+    const std::uint8_t c = type[i];
+    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'))) return false;
+  }
+  return true;
+}
+
 bool isSupportedHeader(const std::uint8_t* d, GrayPngLayout& layout) {
   layout.width = bigEndian32(d);
   layout.height = bigEndian32(d + 4);
@@ -52,6 +61,7 @@ bool readLayout(const std::uint8_t* bytes, std::size_t size, GrayPngLayout& layo
     if (length > size - at - 12) return false;
     const std::uint8_t* type = bytes + at + 4;
     const std::uint8_t* data = type + 4;
+    if (!isChunkType(type)) return false;
     if (libdeflate_crc32(0, type, length + 4u) != bigEndian32(data + length)) return false;
     at += 12u + length;
     if (std::memcmp(type, "IHDR", 4) == 0) {

@@ -129,6 +129,12 @@ TEST(GrayPng, DeclinesWhatItDoesNotDecodeAndDamagedFiles) {
   Bytes flipped = good;
   flipped[good.size() / 2] ^= 0x10;  // inside IDAT: its CRC no longer matches
   EXPECT_FALSE(decodeGrayPng(flipped.data(), flipped.size()).has_value());
+  Bytes bad_type = good;
+  bad_type[8 + 25 + 4] = 0x28;  // the tEXt chunk after IHDR: a type byte that is not a letter
+  const std::uint32_t text_crc = static_cast<std::uint32_t>(crc32(0, bad_type.data() + 8 + 25 + 4, 4 + 3));
+  for (int i = 0; i < 4; ++i) bad_type[8 + 25 + 4 + 4 + 3 + i] = static_cast<std::uint8_t>(text_crc >> (24 - 8 * i));
+  EXPECT_FALSE(decodeGrayPng(bad_type.data(), bad_type.size()).has_value());  // libpng refuses it too
+  EXPECT_TRUE(cv::imdecode(bad_type, cv::IMREAD_GRAYSCALE).empty());
   const Bytes bad_filter = encode(image, {5});
   EXPECT_FALSE(decodeGrayPng(bad_filter.data(), bad_filter.size()).has_value());
   const Bytes interlaced = encode(image, {0}, PngSpec{8, 0, 1, 0});
