@@ -87,7 +87,8 @@ TEST(FrameRelativeError, MissingFramesAreCountedNotBridged) {
   // relative x 1.9 against 2 -> 0.1 m, so its four pairs average (0.1 + 0 + 0.1 + 0.3) / 4.
   EvaluationOptions options;
   options.alignment = AlignmentMethod::kNone;
-  const Metric* f2f = evaluate(gt, est, options).find("frame_to_frame");
+  const auto evaluation = evaluate(gt, est, options);  // find() points into it: keep it alive
+  const Metric* f2f = evaluation.find("frame_to_frame");
   ASSERT_NE(f2f, nullptr);
   EXPECT_EQ(f2f->translation_stats.count, 4u);
   EXPECT_NEAR(f2f->translation_stats.mean, 0.5 / 4.0, 1e-12);
@@ -137,7 +138,8 @@ TEST(FrameRelativeError, AgreesWithEvaluateWhenNothingIsMissing) {
   const FrameRelativeErrors e = frameRelativeErrors(gt, est, frames);
   EvaluationOptions options;
   options.alignment = AlignmentMethod::kNone;
-  const Metric* f2f = evaluate(gt, est, options).find("frame_to_frame");
+  const auto evaluation = evaluate(gt, est, options);  // find() points into it: keep it alive
+  const Metric* f2f = evaluation.find("frame_to_frame");
   ASSERT_NE(f2f, nullptr);
   ASSERT_EQ(e.summary.translation_m.count, f2f->translation_stats.count);
   EXPECT_GT(e.summary.translation_m.mean, 1e-3);  // not trivially zero
