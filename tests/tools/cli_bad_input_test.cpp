@@ -89,7 +89,7 @@ struct Case {
   int exit_code = 2;
   std::function<std::vector<std::string>(const fs::path& dataset, const fs::path& work)> needles;
   /// Extra checks after the command (files left behind, diagnostics); may be empty.
-  std::function<void(const fs::path& dataset, const fs::path& work, const CommandResult& r)> after;
+  std::function<void(const fs::path& dataset, const fs::path& work, const CommandResult& r)> after = {};
   /// A hang guard, not a speed target (those are benchmarks): seconds the command may
   /// take beyond the bare start of the binary (`ssf --help`). `simulate --duration inf`
   /// used to never return; that refusals come before any work is checked by what they
@@ -377,7 +377,7 @@ TEST_P(BadInput, RefusedWithAClearMessage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Issue22, BadInput, ::testing::ValuesIn(cases()),
-                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<Case>& param_info) { return param_info.param.name; });
 
 }  // namespace
 }  // namespace ssf
