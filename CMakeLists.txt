@@ -26,6 +26,7 @@ include(GNUInstallDirs)
 set(SSF_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real EuRoC/KITTI excerpts used by tests")
 
+add_subdirectory(core)
 add_subdirectory(estimator)
 add_subdirectory(datasets)
 add_subdirectory(simulator)

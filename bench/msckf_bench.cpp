@@ -17,7 +17,7 @@
 #include <benchmark/benchmark.h>
 
 #include "msckf_sim_run.h"
-#include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/core/chi_square.h"
 
 namespace {
 

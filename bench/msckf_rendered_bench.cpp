@@ -46,7 +46,7 @@
 #include <Eigen/Cholesky>
 #include <opencv2/core.hpp>
 
-#include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/core/chi_square.h"
 #include "ssf/estimator/msckf_estimator.h"
 #include "ssf/estimator/msckf_update.h"
 #include "ssf/estimator/triangulation.h"

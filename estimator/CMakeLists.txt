@@ -1,10 +1,7 @@
-# ssf::estimator — the library users link: geometry, sensor models, calibration,
-# and (later) propagation, MSCKF, the sliding-window problem and the runner.
+# ssf::estimator — sensor models, calibration, IMU propagation, the initializers, the
+# MSCKF and the runner, on the vocabulary of ssf::core.
 ssf_add_library(NAME estimator
   SOURCES
-    src/input_error.cpp
-    src/so3.cpp
-    src/se3.cpp
     src/camera.cpp
     src/imu_state.cpp
     src/imu_propagation.cpp
@@ -14,7 +11,6 @@ ssf_add_library(NAME estimator
     src/dead_reckoning.cpp
     src/runner.cpp
     src/triangulation.cpp
-    src/msckf_chi_square.cpp
     src/msckf_state.cpp
     src/msckf_update.cpp
     src/msckf_health.cpp
@@ -26,9 +22,10 @@ ssf_add_library(NAME estimator
     src/zero_velocity_update.cpp
     src/relative_pose_measurement.cpp
     src/neural_odometry.cpp
+    src/initialization_config.cpp
     src/msckf_config.cpp
 
-  LINK_PUBLIC Eigen3::Eigen
+  LINK_PUBLIC ssf::core
   LINK_PRIVATE yaml-cpp)
 
 # ssf::optimizer — the sliding-window Ceres problem (IMU preintegration, learned and

@@ -12,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf::fuzz {
 

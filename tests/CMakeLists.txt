@@ -20,6 +20,7 @@ function(ssf_add_gtest)
   set_tests_properties(${ARG_NAME} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 900)
 endfunction()
 
+add_subdirectory(core)
 add_subdirectory(estimator)
 add_subdirectory(datasets)
 add_subdirectory(evaluation)

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <string>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "ssf/datasets/gray_png.h"
 #include "ssf/datasets/sequence.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf {
 namespace {

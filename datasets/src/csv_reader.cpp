@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "ssf/datasets/euroc.h"
 #include "ssf/datasets/kitti_raw.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace fs = std::filesystem;
 

@@ -14,7 +14,7 @@
 #include "ssf/datasets/euroc.h"
 #include "ssf/datasets/imu_limits.h"
 #include "ssf/datasets/sensor_yaml.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace fs = std::filesystem;
 

@@ -12,7 +12,7 @@
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/datasets/euroc.h"
 #include "ssf/datasets/sensor_yaml.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace fs = std::filesystem;
 

@@ -7,7 +7,7 @@
 
 #include "ssf/datasets/csv_reader.h"
 #include "ssf/datasets/kitti_raw.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf {
 namespace {

@@ -1,27 +1,23 @@
 #include "ssf/datasets/sensor_yaml.h"
 
-#include <charconv>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
 
+#include "ssf/core/config_reader.h"
 #include "ssf/datasets/atomic_output.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf {
 namespace {
 
 constexpr double kRotationTolerance = 1e-6;  // max |R^T R - I| entry accepted before re-orthonormalizing
 
-/// Shortest text that parses back to exactly `value`.
-std::string formatNumber(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
+std::string formatNumber(double value) { return config::formatReal(value); }
 
 /// Looks keys up in one parsed file and turns every problem into an InputError
 /// naming the file, the 1-based line of the offending node and the key.
@@ -34,8 +30,7 @@ class YamlFields {
   const YAML::Node& root() const { return root_; }
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& problem) const {
-    const YAML::Mark mark = node.Mark();
-    throw InputError(file_, mark.line < 0 ? 0 : mark.line + 1, key, problem);
+    config::Location{file_, key}.fail(node, problem);
   }
 
   /// `map[key]`; a missing key is reported at the line of the enclosing map (0 for the top level).
@@ -48,31 +43,17 @@ class YamlFields {
     return node;
   }
 
+  // EuRoC's format, not ours: the configuration reader's scalar readers, keys checked by the caller.
   double number(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(node, key, "expected a number");
-    double value = 0;
-    try {
-      value = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(node, key, "'" + node.Scalar() + "' is not a number");
-    }
-    if (!std::isfinite(value)) fail(node, key, "'" + node.Scalar() + "' is not finite");
-    return value;
+    return config::readReal(node, {file_, key}, -std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
   }
 
   int integer(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(node, key, "expected an integer");
-    try {
-      return node.as<int>();
-    } catch (const YAML::Exception&) {
-      fail(node, key, "'" + node.Scalar() + "' is not an integer");
-    }
+    return static_cast<int>(config::readInteger(node, {file_, key}, std::numeric_limits<int>::min(),
+                                                std::numeric_limits<int>::max()));
   }
 
-  std::string text(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) fail(node, key, "expected a text value");
-    return node.Scalar();
-  }
+  std::string text(const YAML::Node& node, const std::string& key) const { return config::readText(node, {file_, key}); }
 
   std::vector<double> numbers(const YAML::Node& node, const std::string& key, std::size_t expected_size) const {
     if (!node.IsSequence()) fail(node, key, "expected a list of " + std::to_string(expected_size) + " numbers");
@@ -129,13 +110,7 @@ class YamlFields {
   YAML::Node root_;
 };
 
-YAML::Node loadYaml(const std::string& text, const std::string& file_label) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(file_label, e.mark.line < 0 ? 0 : e.mark.line + 1, "", "not valid YAML: " + e.msg);
-  }
-}
+YAML::Node loadYaml(const std::string& text, const std::string& file_label) { return config::loadText(text, file_label); }
 
 std::string readText(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "config_fields.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf {
 namespace detail {

@@ -5,7 +5,7 @@
 
 #include "ssf/degradations/degradation_plan.h"
 #include "ssf/degradations/random.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf {
 namespace {

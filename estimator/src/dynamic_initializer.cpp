@@ -10,7 +10,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf {
 namespace {

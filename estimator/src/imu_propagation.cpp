@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf {
 namespace {

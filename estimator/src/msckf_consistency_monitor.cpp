@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/core/chi_square.h"
 
 namespace ssf {
 

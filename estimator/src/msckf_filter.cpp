@@ -7,7 +7,7 @@
 
 #include "ssf/estimator/imu_propagation.h"
 #include "ssf/estimator/msckf_health.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "ssf/estimator/triangulation.h"
 #include "ssf/estimator/zero_velocity_update.h"
 

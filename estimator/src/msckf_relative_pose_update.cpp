@@ -2,7 +2,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf {
 

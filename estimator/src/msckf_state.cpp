@@ -1,6 +1,6 @@
 #include "ssf/estimator/msckf_state.h"
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf {
 

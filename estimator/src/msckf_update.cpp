@@ -6,8 +6,8 @@
 #include <Eigen/Jacobi>
 #include <Eigen/QR>
 
-#include "ssf/estimator/msckf_chi_square.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/chi_square.h"
+#include "ssf/core/so3.h"
 
 namespace ssf {
 

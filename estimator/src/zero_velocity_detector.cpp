@@ -4,7 +4,7 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/core/chi_square.h"
 
 namespace ssf {
 

@@ -6,8 +6,8 @@
 
 #include "ssf/datasets/euroc.h"
 #include "ssf/estimator/camera.h"
-#include "ssf/estimator/input_error.h"
-#include "ssf/estimator/se3.h"
+#include "ssf/core/input_error.h"
+#include "ssf/core/se3.h"
 
 int main(int argc, char** argv) {
   const ssf::SE3 T_W_B(ssf::so3::expQuat(Eigen::Vector3d(0.0, 0.0, M_PI / 2)), Eigen::Vector3d(1.0, 2.0, 0.0));

@@ -15,7 +15,7 @@
 
 #include "ssf/datasets/dataset.h"
 #include "ssf/datasets/image_view.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/estimator/relative_pose_measurement.h"
 #include "ssf/learned/learned_frontend.h"
 

@@ -14,7 +14,7 @@
 
 #include "ssf/datasets/dataset.h"
 #include "ssf/estimator/dead_reckoning.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/estimator/msckf_config.h"
 #include "ssf/estimator/msckf_estimator.h"
 #include "ssf/estimator/runner.h"

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "ssf/degradations/labels.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/experiment/experiment_yaml.h"
 #include "yaml_sections.h"
 

@@ -8,7 +8,7 @@
 #include "real_motion_render.h"
 #include "render_cache.h"
 #include "ssf/datasets/dataset.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/experiment/dataset_key.h"
 #include "ssf/simulator/simulation.h"
 #include "ssf/simulator/simulation_config.h"

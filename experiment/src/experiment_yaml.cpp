@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/estimator/initialization_mode.h"
 #include "ssf/evaluation/alignment.h"
 #include "yaml_sections.h"

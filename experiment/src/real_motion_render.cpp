@@ -8,7 +8,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf::experiment {
 namespace {

@@ -10,7 +10,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/experiment/datasets.h"
 
 namespace ssf::experiment {

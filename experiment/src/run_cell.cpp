@@ -7,7 +7,7 @@
 
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/datasets/trajectory.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/experiment/run_pipeline.h"
 
 namespace ssf::experiment {

@@ -8,7 +8,7 @@
 
 #include "ssf/datasets/image_view.h"
 #include "ssf/degradations/degraded_sequence.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/experiment/texture_check.h"
 #include "ssf/pipeline/ground_truth_state.h"
 #include "ssf/pipeline/sequence_input.h"

@@ -6,7 +6,7 @@
 #include <mutex>
 
 #include "parallel.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf::experiment {
 

@@ -3,7 +3,7 @@
 
 #include <cstdio>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf::experiment {
 

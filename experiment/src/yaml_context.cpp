@@ -1,15 +1,12 @@
 // Typed scalar readers of the experiment YAML (see yaml_context.h).
 #include "yaml_context.h"
 
-#include <cstdio>
-
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/config_reader.h"
 
 namespace ssf::experiment::yaml_detail {
 
 void Context::fail(const YAML::Node& node, const std::string& key, const std::string& problem) const {
-  const std::int64_t line = node.IsDefined() && node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
-  throw InputError(source, line, key, problem);
+  config::Location{source, key}.fail(node, problem);
 }
 
 std::filesystem::path Context::resolve(const std::string& path) const {
@@ -18,28 +15,19 @@ std::filesystem::path Context::resolve(const std::string& path) const {
 }
 
 std::string text(const Context& ctx, const YAML::Node& node, const std::string& key) {
-  return scalar<std::string>(ctx, node, key, "a string");
+  return config::readText(node, {ctx.source, key});
 }
 
 bool boolean(const Context& ctx, const YAML::Node& node, const std::string& key) {
-  return scalar<bool>(ctx, node, key, "true or false");
+  return config::readFlag(node, {ctx.source, key});
 }
 
 double number(const Context& ctx, const YAML::Node& node, const std::string& key, double min, double max) {
-  const double value = scalar<double>(ctx, node, key, "a number");
-  if (!(value >= min && value <= max)) {
-    char range[96];
-    std::snprintf(range, sizeof(range), "must be in [%g, %g], got %g", min, max, value);
-    ctx.fail(node, key, range);
-  }
-  return value;
+  return config::readReal(node, {ctx.source, key}, min, max);
 }
 
 std::uint64_t unsignedInt(const Context& ctx, const YAML::Node& node, const std::string& key) {
-  if (node.IsScalar() && !node.Scalar().empty() && node.Scalar()[0] == '-') {
-    ctx.fail(node, key, "must be a non-negative integer, got '" + node.Scalar() + "'");
-  }
-  return scalar<std::uint64_t>(ctx, node, key, "a non-negative integer");
+  return config::readUnsigned(node, {ctx.source, key});
 }
 
 std::vector<std::string> stringList(const Context& ctx, const YAML::Node& node, const std::string& key) {

@@ -1,6 +1,7 @@
 #pragma once
 // What the experiment reader's parts share: the parsing context (file name for errors,
-// folder relative paths start from) and typed, range-checked scalar readers.
+// folder relative paths start from) and typed, range-checked readers, which are the
+// configuration reader's (ssf/core/config_reader.h) with the key spelled per call.
 #include <cstdint>
 #include <filesystem>
 #include <set>
@@ -18,16 +19,6 @@ struct Context {
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& problem) const;
   std::filesystem::path resolve(const std::string& path) const;
 };
-
-template <typename T>
-T scalar(const Context& ctx, const YAML::Node& node, const std::string& key, const char* type_name) {
-  if (!node.IsScalar()) ctx.fail(node, key, std::string("must be ") + type_name);
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    ctx.fail(node, key, std::string("must be ") + type_name + ", got '" + node.Scalar() + "'");
-  }
-}
 
 std::string text(const Context& ctx, const YAML::Node& node, const std::string& key);
 bool boolean(const Context& ctx, const YAML::Node& node, const std::string& key);

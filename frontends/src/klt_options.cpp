@@ -17,17 +17,17 @@ class Checker {
     if (ok || problem_) return;
     std::ostringstream text;
     text << value << ": expected " << expected;
-    problem_ = OptionProblem{field, text.str()};
+    problem_ = config::FieldProblem{field, text.str()};
   }
-  std::optional<OptionProblem> problem() const { return problem_; }
+  std::optional<config::FieldProblem> problem() const { return problem_; }
 
  private:
-  std::optional<OptionProblem> problem_;
+  std::optional<config::FieldProblem> problem_;
 };
 
 }  // namespace
 
-std::optional<OptionProblem> findKltOptionsProblem(const KltOptions& o) {
+std::optional<config::FieldProblem> findKltOptionsProblem(const KltOptions& o) {
   Checker c;
   c.require(o.max_features >= 1, "max_features", o.max_features, ">= 1");
   c.require(o.cell_size_px >= 4, "cell_size_px", o.cell_size_px, ">= 4");
@@ -65,7 +65,7 @@ std::optional<OptionProblem> findKltOptionsProblem(const KltOptions& o) {
 
 void validateKltOptions(const KltOptions& options) {
   if (const auto problem = findKltOptionsProblem(options)) {
-    throw std::invalid_argument("KltOptions." + problem->field + " = " + problem->problem);
+    throw std::invalid_argument("KltOptions." + problem->key + " = " + problem->problem);
   }
 }
 

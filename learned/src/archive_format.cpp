@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf::learned {
 

@@ -4,7 +4,7 @@
 
 #include "archive_format.h"
 #include "ssf/datasets/atomic_output.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf::learned {
 namespace {

@@ -11,7 +11,7 @@
 
 #include "preprocessing.h"
 #include "ssf/datasets/dataset.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/simulator/flow_ground_truth.h"
 
 namespace ssf::learned {

@@ -14,7 +14,7 @@
 #include "flow_loss.h"
 #include "network.h"
 #include "ssf/datasets/atomic_output.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/learned/flow_pretraining.h"
 #include "torch_device.h"
 

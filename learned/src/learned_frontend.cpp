@@ -15,7 +15,7 @@
 #include "network_frame.h"
 #include "preprocessing.h"
 #include "torch_device.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::learned {
 namespace {

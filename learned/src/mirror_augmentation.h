@@ -23,7 +23,7 @@
 
 #include <Eigen/Core>
 
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 namespace ssf::learned {
 

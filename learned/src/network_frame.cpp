@@ -1,6 +1,6 @@
 #include "network_frame.h"
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::learned {
 

@@ -17,7 +17,7 @@
 #include <Eigen/Core>
 
 #include "mirror_augmentation.h"
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 namespace ssf::learned {
 

@@ -1,6 +1,6 @@
 #include "torch_device.h"
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf::learned {
 

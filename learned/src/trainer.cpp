@@ -16,7 +16,7 @@
 #include "preprocessing.h"
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/degradations/degradation_config.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/learned/training.h"
 #include "training_data.h"
 #include "training_subset.h"

@@ -9,8 +9,8 @@
 #include "ssf/datasets/dataset.h"
 #include "ssf/degradations/image_degradations.h"
 #include "ssf/degradations/imu_degradations.h"
-#include "ssf/estimator/input_error.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/input_error.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::learned {
 namespace {

@@ -4,7 +4,7 @@
 #include "estimator_parts.h"
 
 #include "ssf/estimator/dead_reckoning.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/estimator/optimizer/replayed_relative_pose_source.h"
 #include "ssf/estimator/optimizer/sliding_window_estimator.h"
 #include "ssf/evaluation/relative_pose_csv.h"

@@ -3,7 +3,7 @@
 
 #include <ostream>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/estimator/msckf_config.h"
 #include "ssf/estimator/optimizer/sliding_window_config.h"
 #include "ssf/frontends/tracker_config.h"

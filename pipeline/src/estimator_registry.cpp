@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "builtin_estimators.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf {
 

@@ -6,7 +6,7 @@
 
 #include <ostream>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/estimator/neural_odometry.h"
 #include "ssf/estimator/optimizer/sliding_window_estimator.h"
 #include "ssf/learned/learned_frontend.h"

@@ -4,7 +4,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ssf/datasets/image_view.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/pipeline/ground_truth_state.h"
 
 namespace ssf {

@@ -3,7 +3,7 @@
 #include <limits>
 
 #include "ssf/datasets/atomic_output.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/simulator/random.h"
 #include "ssf/simulator/real_motion.h"
 

@@ -12,7 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "ssf/datasets/atomic_output.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/simulator/simulation.h"
 
 namespace ssf::simulator {

@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "ssf/datasets/trajectory.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/simulator/random.h"
 #include "ssf/simulator/real_motion.h"
 

@@ -2,272 +2,196 @@
 
 #include <cmath>
 #include <fstream>
-#include <set>
+#include <optional>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
-
-#include "ssf/estimator/input_error.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/config_reader.h"
+#include "ssf/core/input_error.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::simulator {
 namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-/// One YAML mapping: typed reads with range checks, and a final check that every key
-/// present was known. Errors name the file, the 1-based line and the dotted key path.
-class Section {
- public:
-  Section(YAML::Node node, std::string prefix, const std::string& file)
-      : node_(std::move(node)), prefix_(std::move(prefix)), file_(file) {
-    if (node_ && !node_.IsNull() && !node_.IsMap()) fail(node_, "", "must be a mapping");
-  }
-
-  void read(const std::string& key, double* field, double lo, double hi) {
-    const YAML::Node v = take(key);
-    if (!v) return;
-    double value = 0.0;
-    try {
-      value = v.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(v, key, "must be a number");
-    }
-    if (!std::isfinite(value) || value < lo || value > hi) {
-      std::ostringstream msg;
-      msg << "must be in [" << lo << ", " << hi << "], got " << v.Scalar();
-      fail(v, key, msg.str());
-    }
-    *field = value;
-  }
-
-  void read(const std::string& key, int* field, int lo, int hi) {
-    double value = *field;
-    read(key, &value, lo, hi);
-    if (value != std::floor(value)) failKey(key, "must be an integer");
-    *field = static_cast<int>(value);
-  }
-
-  void read(const std::string& key, std::int64_t* field, std::int64_t lo, std::int64_t hi) {
-    double value = static_cast<double>(*field);  // exact: the bounds are far below 2^53
-    read(key, &value, static_cast<double>(lo), static_cast<double>(hi));
-    if (value != std::floor(value)) failKey(key, "must be an integer");
-    *field = static_cast<std::int64_t>(value);
-  }
-
-  void read(const std::string& key, bool* field) {
-    const YAML::Node v = take(key);
-    if (!v) return;
-    try {
-      *field = v.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(v, key, "must be true or false");
-    }
-  }
-
-  void read(const std::string& key, std::uint64_t* field) {
-    const YAML::Node v = take(key);
-    if (!v) return;
-    try {
-      *field = v.as<std::uint64_t>();
-    } catch (const YAML::Exception&) {
-      fail(v, key, "must be a non-negative integer");
-    }
-  }
-
-  void read(const std::string& key, std::string* field) {
-    const YAML::Node v = take(key);
-    if (!v) return;
-    if (!v.IsScalar()) fail(v, key, "must be a string");
-    *field = v.Scalar();
-  }
-
-  void readList(const std::string& key, std::vector<double>* field, std::size_t min_size, std::size_t max_size,
-                double lo, double hi) {
-    const YAML::Node v = take(key);
-    if (!v) return;
-    if (!v.IsSequence() || v.size() < min_size || v.size() > max_size) {
-      std::ostringstream msg;
-      msg << "must be a list of " << min_size << (min_size == max_size ? "" : " to " + std::to_string(max_size))
-          << " numbers";
-      fail(v, key, msg.str());
-    }
-    field->clear();
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      double value = 0.0;
-      try {
-        value = v[i].as<double>();
-      } catch (const YAML::Exception&) {
-        fail(v[i], key, "must contain numbers only");
-      }
-      if (!std::isfinite(value) || value < lo || value > hi) {
-        std::ostringstream msg;
-        msg << "entries must be in [" << lo << ", " << hi << "]";
-        fail(v[i], key, msg.str());
-      }
-      field->push_back(value);
-    }
-  }
-
-  void read(const std::string& key, Eigen::Vector3d* field, double lo, double hi) {
-    std::vector<double> values;
-    readList(key, &values, 3, 3, lo, hi);
-    if (!values.empty()) *field = Eigen::Vector3d(values[0], values[1], values[2]);
-  }
-
-  Section section(const std::string& key) {
-    const YAML::Node v = take(key);
-    return Section(v ? v : YAML::Node(YAML::NodeType::Null), prefix_ + key + ".", file_);
-  }
-
-  /// Throws on a key that no read() asked for (a typo must not be ignored silently).
-  void finish() const {
-    if (!node_ || !node_.IsMap()) return;
-    for (const auto& entry : node_) {
-      const std::string key = entry.first.as<std::string>();
-      if (!known_.count(key)) fail(entry.first, key, "unknown key");
-    }
-  }
-
-  /// Fails at the key's value when present, else at the section.
-  [[noreturn]] void failKey(const std::string& key, const std::string& problem) const {
-    if (node_ && node_.IsMap() && node_[key]) fail(node_[key], key, problem);
-    fail(node_, key, problem);
-  }
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& problem) const {
-    const auto mark = at.Mark();
-    throw InputError(file_, mark.line >= 0 ? mark.line + 1 : 0, prefix_ + key, problem);
-  }
-
- private:
-  /// The key's value, or an invalid node (false in a boolean test) when absent or null.
-  YAML::Node take(const std::string& key) {
-    known_.insert(key);
-    if (!node_ || !node_.IsMap()) return absent();
-    YAML::Node v = node_[key];
-    if (!v || v.IsNull()) return absent();
-    return v;
-  }
-  /// yaml-cpp's "zombie" node: operator! is true for it, unlike a default (null) node.
-  static YAML::Node absent() {
-    static const YAML::Node empty_map(YAML::NodeType::Map);
-    return empty_map["absent"];
-  }
-
-  YAML::Node node_;
-  std::string prefix_;
-  const std::string& file_;
-  std::set<std::string> known_;
-};
-
-void readCamera(Section s, CameraOptions* c) {
-  s.read("width", &c->width, 16, 8192);
-  s.read("height", &c->height, 16, 8192);
-  s.read("horizontal_fov_deg", &c->horizontal_fov_deg, 20.0, 150.0);
-  std::string model = toString(c->distortion);
-  s.read("distortion_model", &model);
-  const auto parsed = distortionModelFromString(model);
-  if (!parsed || *parsed == DistortionModel::kEquidistant) {
-    s.failKey("distortion_model", "must be none or radtan, got '" + model + "'");
-  }
-  c->distortion = *parsed;
-  s.readList("distortion_coefficients", &c->distortion_coeffs, 0, 4, -2.0, 2.0);
-  if (c->distortion == DistortionModel::kNone) c->distortion_coeffs.clear();
-  if (c->distortion == DistortionModel::kRadialTangential && c->distortion_coeffs.size() != 4) {
-    s.failKey("distortion_coefficients", "radtan needs 4 coefficients k1 k2 p1 p2");
-  }
-  s.read("rate_hz", &c->rate_hz, 0.1, 1000.0);
-  s.read("position_B", &c->position_B, -10.0, 10.0);
-  s.read("rpy_deg", &c->rpy_deg, -180.0, 180.0);
-  s.read("time_offset_ns", &c->time_offset_ns, std::int64_t{-1'000'000'000}, std::int64_t{1'000'000'000});
-  s.read("color", &c->color);
-  s.finish();
+// A three-vector as a flow list [x, y, z], every entry in [lo, hi].
+void vector3(config::Schema& s, const std::string& key, Eigen::Vector3d* v, double lo, double hi, const char* unit) {
+  auto read = [v, lo, hi, unit = std::string(unit)](const YAML::Node& node, const config::Location& at) {
+    if (!node.IsSequence() || node.size() != 3) at.fail(node, "must be a list of 3 numbers");
+    for (std::size_t i = 0; i < 3; ++i) (*v)[static_cast<Eigen::Index>(i)] = config::readReal(node[i], at, lo, hi, unit);
+  };
+  auto print = [v] {
+    return "[" + config::formatReal(v->x()) + ", " + config::formatReal(v->y()) + ", " + config::formatReal(v->z()) + "]";
+  };
+  s.custom(key, read, print, unit);
 }
 
-void readImu(Section s, ImuOptions* imu) {
-  s.read("rate_hz", &imu->noise.rate_hz, 1.0, 10000.0);
-  s.read("gyroscope_noise_density", &imu->noise.gyro_noise_density, 0.0, 1.0);
-  s.read("gyroscope_random_walk", &imu->noise.gyro_random_walk, 0.0, 1.0);
-  s.read("accelerometer_noise_density", &imu->noise.accel_noise_density, 0.0, 10.0);
-  s.read("accelerometer_random_walk", &imu->noise.accel_random_walk, 0.0, 10.0);
-  s.read("gyro_bias_initial_std", &imu->gyro_bias_initial_std, 0.0, 1.0);
-  s.read("accel_bias_initial_std", &imu->accel_bias_initial_std, 0.0, 10.0);
-  s.read("add_noise", &imu->add_noise);
-  s.finish();
+// `lower` must not exceed `upper`: the error cites the upper key, the one read second.
+void ordered(config::Schema& s, const std::string& lower_key, const double* lower, const std::string& upper_key,
+             const double* upper) {
+  s.check([=]() -> std::optional<config::FieldProblem> {
+    if (*upper >= *lower) return std::nullopt;
+    return config::FieldProblem{upper_key, "must be >= " + lower_key + " (" + config::formatReal(*lower) + ")"};
+  });
 }
 
-void readRender(Section s, RenderOptions* r) {
-  s.read("supersampling", &r->supersampling, 1, 8);
-  s.read("max_distance_m", &r->max_distance_m, 1.0, 1e5);
-  s.read("light_dir_W", &r->light_dir_W, -1.0, 1.0);
-  if (r->light_dir_W.norm() < 1e-6) s.failKey("light_dir_W", "must be non-zero");
-  s.read("ambient", &r->ambient, 0.0, 1.0);
-  s.read("diffuse", &r->diffuse, 0.0, 1.0);
-  s.read("sky_horizon", &r->sky_horizon, 0.0, 1.0);
-  s.read("sky_zenith", &r->sky_zenith, 0.0, 1.0);
-  s.read("haze_distance_m", &r->haze_distance_m, 0.0, 1e5);
-  s.read("exposure", &r->exposure, 0.05, 20.0);
-  s.read("exposure_variation", &r->exposure_variation, 0.0, 0.9);
-  s.read("exposure_period_s", &r->exposure_period_s, 0.1, 1e4);
-  s.read("gamma", &r->gamma, 0.2, 5.0);
-  s.read("pixel_noise_std", &r->pixel_noise_std, 0.0, 50.0);
-  s.read("threads", &r->threads, 0, 256);  // 0 = hardware concurrency; pixels do not depend on it
-  s.finish();
+void declareCamera(config::Schema& s, CameraOptions& c) {
+  s.integer("camera.width", &c.width, 16, 8192, "px")
+      .integer("camera.height", &c.height, 16, 8192, "px")
+      .real("camera.horizontal_fov_deg", &c.horizontal_fov_deg, 20.0, 150.0, "deg");
+  s.choice("camera.distortion_model", &c.distortion, {DistortionModel::kNone, DistortionModel::kRadialTangential});
+  s.custom(
+      "camera.distortion_coefficients",
+      [&c](const YAML::Node& node, const config::Location& at) {
+        if (!node.IsSequence() || node.size() > 4) at.fail(node, "must be a list of 0 to 4 numbers");
+        c.distortion_coeffs.clear();
+        for (std::size_t i = 0; i < node.size(); ++i) c.distortion_coeffs.push_back(config::readReal(node[i], at, -2.0, 2.0));
+      },
+      [&c] {
+        std::string text = "[";
+        for (std::size_t i = 0; i < c.distortion_coeffs.size(); ++i) {
+          text += (i ? ", " : "") + config::formatReal(c.distortion_coeffs[i]);
+        }
+        return text + "]";
+      },
+      "radtan: k1 k2 p1 p2");
+  s.check([&c]() -> std::optional<config::FieldProblem> {
+    if (c.distortion == DistortionModel::kNone) c.distortion_coeffs.clear();
+    if (c.distortion == DistortionModel::kRadialTangential && c.distortion_coeffs.size() != 4) {
+      return config::FieldProblem{"camera.distortion_coefficients", "radtan needs 4 coefficients k1 k2 p1 p2"};
+    }
+    return std::nullopt;
+  });
+  s.real("camera.rate_hz", &c.rate_hz, 0.1, 1000.0, "Hz");
+  vector3(s, "camera.position_B", &c.position_B, -10.0, 10.0, "m");
+  vector3(s, "camera.rpy_deg", &c.rpy_deg, -180.0, 180.0, "deg");
+  s.custom(
+      "camera.time_offset_ns",
+      [&c](const YAML::Node& node, const config::Location& at) {
+        c.time_offset_ns = config::readInteger(node, at, -1'000'000'000, 1'000'000'000);
+      },
+      [&c] { return std::to_string(c.time_offset_ns); }, "ns, t_imu = t_cam + offset");
+  s.flag("camera.color", &c.color);
 }
 
-void readCar(Section s, CarOptions* c) {
-  s.read("speed_min_mps", &c->speed_min_mps, 0.5, 60.0);
-  s.read("speed_max_mps", &c->speed_max_mps, c->speed_min_mps, 60.0);
-  s.read("accel_max_mps2", &c->accel_max_mps2, 0.1, 10.0);
-  s.read("decel_max_mps2", &c->decel_max_mps2, 0.1, 10.0);
-  s.read("lateral_accel_max_mps2", &c->lateral_accel_max_mps2, 0.1, 10.0);
-  s.read("turn_radius_m", &c->turn_radius_m, 3.0, 50.0);
-  s.read("stop_probability", &c->stop_probability, 0.0, 1.0);
-  s.read("stop_duration_min_s", &c->stop_duration_min_s, 0.0, 60.0);
-  s.read("stop_duration_max_s", &c->stop_duration_max_s, c->stop_duration_min_s, 120.0);
-  s.read("pitch_per_accel", &c->pitch_per_accel, 0.0, 0.05);
-  s.read("roll_per_lateral_accel", &c->roll_per_lateral_accel, 0.0, 0.05);
-  s.read("road_roughness_rad", &c->road_roughness_rad, 0.0, 0.05);
-  s.read("imu_height_m", &c->imu_height_m, 0.2, 5.0);
-  s.read("block_length_min_m", &c->block_length_min_m, 4.0 * c->turn_radius_m, 2000.0);
-  s.read("block_length_max_m", &c->block_length_max_m, c->block_length_min_m, 5000.0);
-  s.read("street_half_width_m", &c->street_half_width_m, 4.0, 40.0);
-  s.read("building_height_min_m", &c->building_height_min_m, 2.0, 200.0);
-  s.read("building_height_max_m", &c->building_height_max_m, c->building_height_min_m, 300.0);
-  s.read("knot_spacing_s", &c->knot_spacing_s, 0.01, 1.0);
-  s.finish();
+void declareImu(config::Schema& s, ImuOptions& imu) {
+  s.real("imu.rate_hz", &imu.noise.rate_hz, 1.0, 10000.0, "Hz")
+      .real("imu.gyroscope_noise_density", &imu.noise.gyro_noise_density, 0.0, 1.0, "rad/s/sqrt(Hz)")
+      .real("imu.gyroscope_random_walk", &imu.noise.gyro_random_walk, 0.0, 1.0, "rad/s^2/sqrt(Hz)")
+      .real("imu.accelerometer_noise_density", &imu.noise.accel_noise_density, 0.0, 10.0, "m/s^2/sqrt(Hz)")
+      .real("imu.accelerometer_random_walk", &imu.noise.accel_random_walk, 0.0, 10.0, "m/s^3/sqrt(Hz)")
+      .real("imu.gyro_bias_initial_std", &imu.gyro_bias_initial_std, 0.0, 1.0, "rad/s")
+      .real("imu.accel_bias_initial_std", &imu.accel_bias_initial_std, 0.0, 10.0, "m/s^2")
+      .flag("imu.add_noise", &imu.add_noise);
 }
 
-void readMav(Section s, MavOptions* m) {
-  s.read("speed_max_mps", &m->speed_max_mps, 0.1, 20.0);
-  s.read("angular_rate_max_radps", &m->angular_rate_max_radps, 0.1, 10.0);
-  s.read("room_size_min_m", &m->room_size_min_m, 6.0, 100.0);
-  s.read("room_size_max_m", &m->room_size_max_m, m->room_size_min_m, 200.0);
-  s.read("room_height_min_m", &m->room_height_min_m, 2.5, 30.0);
-  s.read("room_height_max_m", &m->room_height_max_m, m->room_height_min_m, 50.0);
-  s.read("furniture_count", &m->furniture_count, 0.0, 500.0);
-  s.read("clutter_count", &m->clutter_count, 0.0, 2000.0);
-  s.read("knot_spacing_s", &m->knot_spacing_s, 0.01, 1.0);
-  s.finish();
+void declareRender(config::Schema& s, RenderOptions& r) {
+  s.integer("render.supersampling", &r.supersampling, 1, 8, "samples per pixel side")
+      .real("render.max_distance_m", &r.max_distance_m, 1.0, 1e5, "m");
+  vector3(s, "render.light_dir_W", &r.light_dir_W, -1.0, 1.0, "");
+  s.check([&r]() -> std::optional<config::FieldProblem> {
+    if (r.light_dir_W.norm() < 1e-6) return config::FieldProblem{"render.light_dir_W", "must be non-zero"};
+    return std::nullopt;
+  });
+  s.real("render.ambient", &r.ambient, 0.0, 1.0)
+      .real("render.diffuse", &r.diffuse, 0.0, 1.0)
+      .real("render.sky_horizon", &r.sky_horizon, 0.0, 1.0)
+      .real("render.sky_zenith", &r.sky_zenith, 0.0, 1.0)
+      .real("render.haze_distance_m", &r.haze_distance_m, 0.0, 1e5, "m")
+      .real("render.exposure", &r.exposure, 0.05, 20.0)
+      .real("render.exposure_variation", &r.exposure_variation, 0.0, 0.9)
+      .real("render.exposure_period_s", &r.exposure_period_s, 0.1, 1e4, "s")
+      .real("render.gamma", &r.gamma, 0.2, 5.0)
+      .real("render.pixel_noise_std", &r.pixel_noise_std, 0.0, 50.0, "grey levels")
+      // 0 = hardware concurrency; the pixels do not depend on it
+      .integer("render.threads", &r.threads, 0, 256);
 }
 
-void readHandheld(Section s, HandheldOptions* h) {
-  s.read("speed_min_mps", &h->speed_min_mps, 0.2, 5.0);
-  s.read("speed_max_mps", &h->speed_max_mps, h->speed_min_mps, 5.0);
-  s.read("step_length_m", &h->step_length_m, 0.2, 2.0);
-  s.read("bob_amplitude_m", &h->bob_amplitude_m, 0.0, 0.2);
-  s.read("sway_amplitude_m", &h->sway_amplitude_m, 0.0, 0.2);
-  s.read("rotation_sway_deg", &h->rotation_sway_deg, 0.0, 20.0);
-  s.read("look_around_deg", &h->look_around_deg, 0.0, 45.0);
-  s.read("camera_height_m", &h->camera_height_m, 0.3, 3.0);
-  s.read("turn_radius_m", &h->turn_radius_m, 0.3, 10.0);
-  s.read("leg_length_min_m", &h->leg_length_min_m, 4.0 * h->turn_radius_m, 500.0);
-  s.read("leg_length_max_m", &h->leg_length_max_m, h->leg_length_min_m, 1000.0);
-  s.read("corridor_probability", &h->corridor_probability, 0.0, 1.0);
-  s.read("corridor_width_m", &h->corridor_width_m, 1.5, 10.0);
-  s.read("knot_spacing_s", &h->knot_spacing_s, 0.01, 1.0);
-  s.finish();
+void declareCar(config::Schema& s, CarOptions& c) {
+  s.real("car.speed_min_mps", &c.speed_min_mps, 0.5, 60.0, "m/s")
+      .real("car.speed_max_mps", &c.speed_max_mps, 0.5, 60.0, "m/s")
+      .real("car.accel_max_mps2", &c.accel_max_mps2, 0.1, 10.0, "m/s^2")
+      .real("car.decel_max_mps2", &c.decel_max_mps2, 0.1, 10.0, "m/s^2")
+      .real("car.lateral_accel_max_mps2", &c.lateral_accel_max_mps2, 0.1, 10.0, "m/s^2")
+      .real("car.turn_radius_m", &c.turn_radius_m, 3.0, 50.0, "m")
+      .real("car.stop_probability", &c.stop_probability, 0.0, 1.0)
+      .real("car.stop_duration_min_s", &c.stop_duration_min_s, 0.0, 60.0, "s")
+      .real("car.stop_duration_max_s", &c.stop_duration_max_s, 0.0, 120.0, "s")
+      .real("car.pitch_per_accel", &c.pitch_per_accel, 0.0, 0.05, "rad per m/s^2")
+      .real("car.roll_per_lateral_accel", &c.roll_per_lateral_accel, 0.0, 0.05, "rad per m/s^2")
+      .real("car.road_roughness_rad", &c.road_roughness_rad, 0.0, 0.05, "rad")
+      .real("car.imu_height_m", &c.imu_height_m, 0.2, 5.0, "m")
+      .real("car.block_length_min_m", &c.block_length_min_m, 12.0, 2000.0, "m, >= 4 turn radii")
+      .real("car.block_length_max_m", &c.block_length_max_m, 12.0, 5000.0, "m")
+      .real("car.street_half_width_m", &c.street_half_width_m, 4.0, 40.0, "m")
+      .real("car.building_height_min_m", &c.building_height_min_m, 2.0, 200.0, "m")
+      .real("car.building_height_max_m", &c.building_height_max_m, 2.0, 300.0, "m")
+      .real("car.knot_spacing_s", &c.knot_spacing_s, 0.01, 1.0, "s");
+  ordered(s, "car.speed_min_mps", &c.speed_min_mps, "car.speed_max_mps", &c.speed_max_mps);
+  ordered(s, "car.stop_duration_min_s", &c.stop_duration_min_s, "car.stop_duration_max_s", &c.stop_duration_max_s);
+  s.check([&c]() -> std::optional<config::FieldProblem> {
+    if (c.block_length_min_m >= 4.0 * c.turn_radius_m) return std::nullopt;
+    return config::FieldProblem{"car.block_length_min_m", "must be >= 4 x car.turn_radius_m (" +
+                                                              config::formatReal(4.0 * c.turn_radius_m) + ")"};
+  });
+  ordered(s, "car.block_length_min_m", &c.block_length_min_m, "car.block_length_max_m", &c.block_length_max_m);
+  ordered(s, "car.building_height_min_m", &c.building_height_min_m, "car.building_height_max_m",
+          &c.building_height_max_m);
+}
+
+void declareMav(config::Schema& s, MavOptions& m) {
+  s.real("mav.speed_max_mps", &m.speed_max_mps, 0.1, 20.0, "m/s")
+      .real("mav.angular_rate_max_radps", &m.angular_rate_max_radps, 0.1, 10.0, "rad/s")
+      .real("mav.room_size_min_m", &m.room_size_min_m, 6.0, 100.0, "m")
+      .real("mav.room_size_max_m", &m.room_size_max_m, 6.0, 200.0, "m")
+      .real("mav.room_height_min_m", &m.room_height_min_m, 2.5, 30.0, "m")
+      .real("mav.room_height_max_m", &m.room_height_max_m, 2.5, 50.0, "m")
+      .real("mav.furniture_count", &m.furniture_count, 0.0, 500.0, "mean objects per room")
+      .real("mav.clutter_count", &m.clutter_count, 0.0, 2000.0, "mean objects per room")
+      .real("mav.knot_spacing_s", &m.knot_spacing_s, 0.01, 1.0, "s");
+  ordered(s, "mav.room_size_min_m", &m.room_size_min_m, "mav.room_size_max_m", &m.room_size_max_m);
+  ordered(s, "mav.room_height_min_m", &m.room_height_min_m, "mav.room_height_max_m", &m.room_height_max_m);
+}
+
+void declareHandheld(config::Schema& s, HandheldOptions& h) {
+  s.real("handheld.speed_min_mps", &h.speed_min_mps, 0.2, 5.0, "m/s")
+      .real("handheld.speed_max_mps", &h.speed_max_mps, 0.2, 5.0, "m/s")
+      .real("handheld.step_length_m", &h.step_length_m, 0.2, 2.0, "m")
+      .real("handheld.bob_amplitude_m", &h.bob_amplitude_m, 0.0, 0.2, "m")
+      .real("handheld.sway_amplitude_m", &h.sway_amplitude_m, 0.0, 0.2, "m")
+      .real("handheld.rotation_sway_deg", &h.rotation_sway_deg, 0.0, 20.0, "deg")
+      .real("handheld.look_around_deg", &h.look_around_deg, 0.0, 45.0, "deg")
+      .real("handheld.camera_height_m", &h.camera_height_m, 0.3, 3.0, "m")
+      .real("handheld.turn_radius_m", &h.turn_radius_m, 0.3, 10.0, "m")
+      .real("handheld.leg_length_min_m", &h.leg_length_min_m, 1.2, 500.0, "m, >= 4 turn radii")
+      .real("handheld.leg_length_max_m", &h.leg_length_max_m, 1.2, 1000.0, "m")
+      .real("handheld.corridor_probability", &h.corridor_probability, 0.0, 1.0)
+      .real("handheld.corridor_width_m", &h.corridor_width_m, 1.5, 10.0, "m")
+      .real("handheld.knot_spacing_s", &h.knot_spacing_s, 0.01, 1.0, "s");
+  ordered(s, "handheld.speed_min_mps", &h.speed_min_mps, "handheld.speed_max_mps", &h.speed_max_mps);
+  s.check([&h]() -> std::optional<config::FieldProblem> {
+    if (h.leg_length_min_m >= 4.0 * h.turn_radius_m) return std::nullopt;
+    return config::FieldProblem{"handheld.leg_length_min_m", "must be >= 4 x handheld.turn_radius_m (" +
+                                                                 config::formatReal(4.0 * h.turn_radius_m) + ")"};
+  });
+  ordered(s, "handheld.leg_length_min_m", &h.leg_length_min_m, "handheld.leg_length_max_m", &h.leg_length_max_m);
+}
+
+// Every setting of a simulation file.
+config::Schema schema(SimulationConfig& c) {
+  config::Schema s;
+  s.choice("profile", &c.profile, {MotionProfile::kCar, MotionProfile::kMav, MotionProfile::kHandheld})
+      .unsignedInteger("seed", &c.seed)
+      .real("duration_s", &c.duration_s, 0.5, 1e5, "s")
+      .real("still_start_s", &c.still_start_s, 0.0, 1e4, "s")
+      .seconds("start_time_s", &c.start_time_ns, 0.0, 9e9);
+  declareCamera(s, c.camera);
+  declareImu(s, c.imu);
+  declareRender(s, c.render);
+  declareCar(s, c.car);
+  declareMav(s, c.mav);
+  declareHandheld(s, c.handheld);
+  return s;
 }
 
 }  // namespace
@@ -325,38 +249,28 @@ SimulationConfig defaultSimulationConfig(MotionProfile profile) {
 }
 
 SimulationConfig parseSimulationConfig(const std::string& text, const std::string& file_label) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(file_label, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "not valid YAML: " + e.msg);
-  }
-  Section top(root, "", file_label);
-  std::string profile_name;
-  top.read("profile", &profile_name);
-  const auto profile = motionProfileFromString(profile_name);
-  if (!profile) top.failKey("profile", "must be car, mav or handheld");
+  const YAML::Node root = config::loadText(text, file_label);
+  if (!root.IsMap()) throw InputError(file_label, config::lineOf(root), "", "expected a mapping of settings");
+  // The profile picks the defaults every other key overrides, so it is read first.
+  const YAML::Node profile_node = root["profile"];
+  const config::Location at{file_label, "profile"};
+  if (!profile_node.IsDefined()) at.fail(root, "required: car, mav or handheld");
+  const std::optional<MotionProfile> profile = motionProfileFromString(config::readText(profile_node, at));
+  if (!profile) at.fail(profile_node, "'" + profile_node.Scalar() + "' is not one of: car, mav, handheld");
   SimulationConfig c = defaultSimulationConfig(*profile);
-  top.read("seed", &c.seed);
-  top.read("duration_s", &c.duration_s, 0.5, 1e5);
-  top.read("still_start_s", &c.still_start_s, 0.0, 1e4);
-  double start_s = nsToSeconds(c.start_time_ns);
-  top.read("start_time_s", &start_s, 0.0, 9e9);
-  c.start_time_ns = secondsToNs(start_s);
-  readCamera(top.section("camera"), &c.camera);
-  readImu(top.section("imu"), &c.imu);
-  readRender(top.section("render"), &c.render);
-  readCar(top.section("car"), &c.car);
-  readMav(top.section("mav"), &c.mav);
-  readHandheld(top.section("handheld"), &c.handheld);
-  top.finish();
+  schema(c).read(root, file_label);
   c.render.seed = c.seed;
   return c;
 }
 
+std::string toYaml(const SimulationConfig& config) {
+  SimulationConfig copy = config;  // the schema binds mutable pointers; printing reads only
+  return schema(copy).print();
+}
+
 SimulationConfig loadSimulationConfig(const std::filesystem::path& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(path.string(), 0, "", "cannot open the file");
+  if (!in) throw InputError(path.string(), 0, "", "cannot open file");
   std::stringstream text;
   text << in.rdbuf();
   return parseSimulationConfig(text.str(), path.string());

@@ -7,7 +7,7 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::simulator {
 namespace {

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::simulator {
 namespace {

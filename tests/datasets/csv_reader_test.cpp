@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "ssf/datasets/csv_reader.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "test_data.h"
 
 namespace ssf {

@@ -9,7 +9,7 @@
 #include "euroc_fixture.h"
 #include "ssf/datasets/dataset.h"
 #include "ssf/datasets/euroc.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "expect_input_error.h"
 
 namespace fs = std::filesystem;

@@ -10,7 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "ssf/datasets/euroc.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "test_data.h"
 
 namespace fs = std::filesystem;

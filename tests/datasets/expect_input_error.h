@@ -9,7 +9,7 @@
 
 #include "euroc_fixture.h"
 #include "ssf/datasets/euroc.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf::test {
 

@@ -16,7 +16,7 @@
 #include "ssf/datasets/imu_limits.h"
 #include "ssf/datasets/sensor_yaml.h"
 #include "ssf/datasets/trajectory.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "expect_input_error.h"
 
 namespace fs = std::filesystem;

@@ -14,7 +14,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "test_data.h"
 
 namespace ssf {

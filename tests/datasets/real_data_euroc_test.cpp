@@ -11,7 +11,7 @@
 
 #include "ssf/datasets/euroc.h"
 #include "ssf/datasets/sequence_stats.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "test_data.h"
 
 namespace fs = std::filesystem;

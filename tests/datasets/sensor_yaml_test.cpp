@@ -8,7 +8,7 @@
 
 #include "euroc_fixture.h"
 #include "ssf/datasets/sensor_yaml.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf {
 namespace {
@@ -188,7 +188,7 @@ TEST(SensorYaml, RejectsTransformWithBadLastRow) {
 }
 
 TEST(SensorYaml, RejectsMalformedYaml) {
-  expectCameraError(cameraYamlWith("[752, 480]", "[752, 480"), 18, "", "not valid YAML");
+  expectCameraError(cameraYamlWith("[752, 480]", "[752, 480"), 18, "", "YAML syntax");
 }
 
 TEST(SensorYaml, RejectsTextThatIsNotAMap) {

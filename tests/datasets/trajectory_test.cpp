@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "test_data.h"
 
 namespace ssf {

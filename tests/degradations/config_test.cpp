@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "ssf/degradations/degradation_config.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "test_data.h"
 
 namespace ssf {

@@ -9,7 +9,7 @@
 #include "ssf/datasets/euroc.h"
 #include "ssf/degradations/degradation_plan.h"
 #include "ssf/degradations/imu_degradations.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "test_data.h"
 #include "test_images.h"
 

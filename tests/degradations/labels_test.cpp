@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "ssf/degradations/labels.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "test_data.h"
 
 namespace ssf {

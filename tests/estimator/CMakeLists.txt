@@ -1,9 +1,4 @@
-# estimator tests: geometry (SO3/SE3), camera models, IMU noise model.
-ssf_add_gtest(NAME estimator_lie_group_test
-  SOURCES so3_test.cpp se3_test.cpp
-  LINK ssf::estimator
-  LABELS estimator unit)
-
+# estimator tests: camera models, IMU noise model.
 # OpenCV serves as an independent reference implementation of the camera models.
 ssf_add_gtest(NAME estimator_camera_test
   SOURCES camera_test.cpp

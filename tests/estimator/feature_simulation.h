@@ -22,11 +22,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "ssf/estimator/feature_observation.h"
+#include "ssf/core/feature_frontend.h"
 #include "ssf/estimator/imu.h"
 #include "ssf/estimator/imu_state.h"
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::test {
 

@@ -10,7 +10,7 @@
 #include "numeric_diff.h"
 #include "ssf/estimator/optimizer/imu_factor.h"
 #include "ssf/estimator/optimizer/pose_manifold.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::optimizer {
 namespace {

@@ -32,7 +32,7 @@
 #include "ssf/datasets/dataset.h"
 #include "ssf/estimator/imu_propagation.h"
 #include "ssf/estimator/optimizer/imu_preintegration.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "test_data.h"
 
 namespace ssf::optimizer {

@@ -12,7 +12,7 @@
 
 #include "numeric_diff.h"
 #include "ssf/estimator/optimizer/imu_preintegration.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::optimizer {
 namespace {

@@ -16,7 +16,7 @@
 #include "ssf/estimator/optimizer/imu_factor.h"
 #include "ssf/estimator/optimizer/marginalization.h"
 #include "ssf/estimator/optimizer/pose_manifold.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::optimizer {
 namespace {

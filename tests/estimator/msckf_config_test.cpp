@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/estimator/msckf_config.h"
 
 namespace ssf {
@@ -64,11 +64,11 @@ TEST(MsckfConfig, ErrorsNameFileLineAndKey) {
   e = errorOf("msckf:\n  triangulation:\n    max_depth_m: far\n");
   EXPECT_NE(e.find(":3"), std::string::npos) << e;
   EXPECT_NE(e.find("msckf.triangulation.max_depth_m"), std::string::npos) << e;
-  EXPECT_NE(e.find("expected a number"), std::string::npos) << e;
+  EXPECT_NE(e.find("'far' is not a number"), std::string::npos) << e;
   e = errorOf("msckf:\n  pixel_noise_px: -1\n");
-  EXPECT_NE(e.find("expected a number >="), std::string::npos) << e;
+  EXPECT_NE(e.find("-1 is outside [1e-06, 1000] px"), std::string::npos) << e;
   e = errorOf("msckf:\n  chi2_gating: maybe\n");
-  EXPECT_NE(e.find("expected true or false"), std::string::npos) << e;
+  EXPECT_NE(e.find("'maybe' is not true or false"), std::string::npos) << e;
   e = errorOf("msckf: [1, 2]\n");
   EXPECT_NE(e.find("expected a mapping"), std::string::npos) << e;
 }

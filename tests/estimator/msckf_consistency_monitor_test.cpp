@@ -11,9 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "msckf_sim_run.h"
-#include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/core/chi_square.h"
 #include "ssf/estimator/msckf_consistency_monitor.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf {
 namespace {

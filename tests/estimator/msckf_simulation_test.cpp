@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "msckf_sim_run.h"
-#include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/core/chi_square.h"
 #include "ssf/estimator/msckf_estimator.h"
 #include "ssf/estimator/runner.h"
 

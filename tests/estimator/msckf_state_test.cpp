@@ -5,7 +5,7 @@
 #include "numeric_diff.h"
 #include "ssf/estimator/imu_propagation.h"
 #include "ssf/estimator/msckf_state.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf {
 namespace {

@@ -8,9 +8,9 @@
 
 #include "numeric_diff.h"
 #include "ssf/estimator/imu_propagation.h"
-#include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/core/chi_square.h"
 #include "ssf/estimator/msckf_update.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf {
 namespace {

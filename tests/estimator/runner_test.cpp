@@ -8,7 +8,7 @@
 
 #include "ssf/estimator/dead_reckoning.h"
 #include "ssf/estimator/runner.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf {
 namespace {

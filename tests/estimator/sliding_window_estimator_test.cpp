@@ -13,7 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "sliding_window_sim_run.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/estimator/optimizer/learned_residual_weighting.h"
 #include "ssf/estimator/optimizer/sliding_window_config.h"
 
@@ -94,14 +94,14 @@ TEST(SlidingWindowConfig, BadValuesNameFileLineAndKey) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "bad.yaml");
     EXPECT_EQ(e.line(), 6);
-    EXPECT_EQ(e.field(), "solver.max_iterations");
+    EXPECT_EQ(e.field(), "sliding_window.solver.max_iterations");  // the path from the document root
   }
   try {
     parseSlidingWindowOptions("sliding_window:\n  learned:\n    loss: tukey\n", "bad.yaml");
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 3);
-    EXPECT_EQ(e.field(), "learned.loss");
+    EXPECT_EQ(e.field(), "sliding_window.learned.loss");
   }
   EXPECT_THROW(parseSlidingWindowOptions("sliding_window:\n  windowsize: 10\n", "bad.yaml"), InputError);
   EXPECT_THROW(parseSlidingWindowOptions("sliding_window:\n  window_size: ten\n", "bad.yaml"), InputError);

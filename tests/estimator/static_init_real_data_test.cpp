@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "ssf/datasets/csv_reader.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "ssf/estimator/static_initializer.h"
 #include "test_data.h"
 

@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "ssf/estimator/feature_observation.h"
+#include "ssf/core/feature_frontend.h"
 #include "ssf/estimator/imu.h"
 #include "ssf/estimator/imu_state.h"
 

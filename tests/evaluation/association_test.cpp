@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "synthetic_trajectories.h"
 
 namespace ssf::evaluation {

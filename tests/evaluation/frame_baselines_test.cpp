@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::evaluation {
 namespace {

@@ -14,10 +14,10 @@
 #include <gtest/gtest.h>
 
 #include "ssf/datasets/trajectory.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/evaluation/mask_analysis.h"
 #include "ssf/evaluation/relative_pose_csv.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "test_data.h"
 
 namespace ssf::evaluation {

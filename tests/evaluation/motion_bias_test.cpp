@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "ssf/evaluation/motion_bias.h"
 
 namespace ssf::evaluation {

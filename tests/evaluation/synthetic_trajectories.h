@@ -4,8 +4,8 @@
 #include <random>
 #include <vector>
 
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::test {
 

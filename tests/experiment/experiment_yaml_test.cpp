@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/experiment/experiment_yaml.h"
 
 namespace ssf::experiment {

@@ -5,7 +5,7 @@
 
 #include <set>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/experiment/experiment_yaml.h"
 #include "ssf/experiment/run_plan.h"
 #include "synthetic_grid.h"

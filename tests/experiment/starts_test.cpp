@@ -8,7 +8,7 @@
 #include <set>
 #include <tuple>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/experiment/experiment_yaml.h"
 #include "ssf/experiment/run_key.h"
 #include "ssf/experiment/run_plan.h"
@@ -77,7 +77,7 @@ TEST(StartsYaml, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(e.problem(), "must be a start or a non-empty list of starts");
   e = errorOf("initialization: [auto, {start: static}]\n");
   EXPECT_EQ(e.field(), "initialization[1]");
-  EXPECT_EQ(e.problem(), "must be a string");
+  EXPECT_EQ(e.problem(), "expected a single value");
   e = errorOf("initialization: {start: static}\n");
   EXPECT_EQ(e.field(), "initialization");
 }

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/frontends/tracker_config.h"
 
 namespace ssf {

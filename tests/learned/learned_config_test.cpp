@@ -8,8 +8,8 @@
 #include "learning_rate_schedule.h"
 #include "preprocessing.h"
 #include "ssf/datasets/dataset.h"
-#include "ssf/estimator/input_error.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/input_error.h"
+#include "ssf/core/so3.h"
 #include "training_data.h"
 
 namespace ssf::learned {

@@ -7,7 +7,7 @@
 #include "checkpoint.h"
 #include "learned_test_support.h"
 #include "network.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/learned/learned_frontend.h"
 #include "torch_device.h"
 

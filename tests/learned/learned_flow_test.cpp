@@ -15,7 +15,7 @@
 #include "flow_loss.h"
 #include "learned_test_support.h"
 #include "network.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/learned/flow_pretraining.h"
 #include "ssf/simulator/flow_ground_truth.h"
 #include "ssf/simulator/simulation.h"

@@ -11,7 +11,7 @@
 #include "network_frame.h"
 #include "preprocessing.h"
 #include "ssf/datasets/dataset.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "training_data.h"
 #include "training_subset.h"
 

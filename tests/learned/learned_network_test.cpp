@@ -12,8 +12,8 @@
 #include "network.h"
 #include "network_frame.h"
 #include "ssf/datasets/dataset.h"
-#include "ssf/estimator/input_error.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/input_error.h"
+#include "ssf/core/so3.h"
 #include "ssf/learned/learned_frontend.h"
 #include "training_data.h"
 

@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <random>
 
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/so3.h"
 #include "ssf/learned/network_config.h"
 #include "ssf/simulator/simulation.h"
 #include "test_data.h"

@@ -10,7 +10,7 @@
 
 #include "ssf/datasets/image_view.h"
 #include "ssf/estimator/dead_reckoning.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/estimator/msckf_config.h"
 #include "ssf/frontends/klt_observation_source.h"
 #include "ssf/frontends/tracker_factory.h"
@@ -115,7 +115,7 @@ TEST(EstimatorRegistry, MsckfReadsAndValidatesItsYaml) {
   const BuiltEstimator built = makeEstimator(request, someRig());
   ASSERT_TRUE(built.estimator);
   EXPECT_NE(log.str().find("max_clones: 15\n"), std::string::npos) << log.str();
-  EXPECT_NE(log.str().find("max_depth_m: 40\n"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("max_depth_m: 40  # m\n"), std::string::npos) << log.str();
 
   request.estimator_config = writeYaml("too_few", "# one clone cannot triangulate\nmsckf:\n  max_clones: 1\n");
   request.log = nullptr;

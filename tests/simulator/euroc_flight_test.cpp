@@ -15,7 +15,7 @@
 
 #include "ssf/datasets/euroc.h"
 #include "ssf/datasets/sensor_yaml.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "ssf/simulator/real_motion.h"
 #include "test_data.h"
 

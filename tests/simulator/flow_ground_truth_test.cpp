@@ -12,8 +12,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "ssf/estimator/input_error.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/input_error.h"
+#include "ssf/core/so3.h"
 #include "ssf/simulator/flow_ground_truth.h"
 #include "ssf/simulator/simulation.h"
 #include "ssf/simulator/simulation_config.h"

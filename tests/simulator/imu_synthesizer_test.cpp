@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "ssf/simulator/imu_synthesizer.h"
 #include "ssf/simulator/scenario.h"
 #include "ssf/simulator/spline_trajectory.h"

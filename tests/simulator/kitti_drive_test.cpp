@@ -14,7 +14,7 @@
 #include "ssf/datasets/euroc.h"
 #include "ssf/datasets/sensor_yaml.h"
 #include "ssf/estimator/imu_propagation.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "ssf/simulator/random.h"
 #include "ssf/simulator/real_motion.h"
 #include "test_data.h"

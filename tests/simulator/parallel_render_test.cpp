@@ -17,7 +17,7 @@
 #include <opencv2/core.hpp>
 
 #include "ssf/datasets/sensor_yaml.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/simulator/real_motion.h"
 #include "ssf/simulator/simulation.h"
 #include "ssf/simulator/simulation_config.h"

@@ -2,7 +2,7 @@
 // InputError naming the file, line and key.
 #include <gtest/gtest.h>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/simulator/simulation_config.h"
 #include "test_data.h"
 
@@ -63,7 +63,7 @@ TEST(SimulationConfig, BadInputNamesFileLineAndKey) {
   expectError("profile: car\ncar:\n  speed_min_mps: 10\n  speed_max_mps: 8\n", 4, "car.speed_max_mps");
   expectError("profile: mav\ncamera:\n  distortion_model: radtan\n  distortion_coefficients: [0.1]\n", 4,
               "camera.distortion_coefficients");
-  expectError("profile: mav\nrender: [1, 2]\n", 2, "render.");
+  expectError("profile: mav\nrender: [1, 2]\n", 2, "render");
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "ssf/datasets/euroc.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "ssf/simulator/scenario.h"
 #include "ssf/simulator/simulation.h"
 #include "test_data.h"

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "ssf/simulator/spline_trajectory.h"
 
 namespace ssf::simulator {

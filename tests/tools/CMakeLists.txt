@@ -17,6 +17,15 @@ target_compile_definitions(tools_cli_bad_input_test PRIVATE SSF_CLI_PATH="$<TARG
 target_include_directories(tools_cli_bad_input_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/ssf)
 add_dependencies(tools_cli_bad_input_test ssf)
 
+# `--print-config` of run, simulate, degrade and train, read back by the library.
+ssf_add_gtest(NAME tools_cli_print_config_test
+  SOURCES cli_print_config_test.cpp
+  LINK ssf::simulator ssf::degradations ssf::optimizer ssf::frontends
+  LABELS tools cli)
+target_compile_definitions(tools_cli_print_config_test PRIVATE SSF_CLI_PATH="$<TARGET_FILE:ssf>"
+                           $<$<BOOL:${SSF_WITH_TORCH}>:SSF_CLI_HAS_TORCH>)
+add_dependencies(tools_cli_print_config_test ssf)
+
 # `ssf run` end to end (run_cli_test.cmake): simulate once (fixture), then run cases on it.
 set(SSF_RUN_TEST_DIR "${CMAKE_CURRENT_BINARY_DIR}/run_cli")
 add_test(NAME tools_run_simulate_mav

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string_view>
 
+#include "ssf/core/input_error.h"
+
 namespace ssf::cli {
 namespace {
 
@@ -78,6 +80,15 @@ CLI::Validator ImageSize() {
         return parseImageSize(text, &w, &h) ? std::string() : "must be " + rule + ", got '" + text + "'";
       },
       rule, "ImageSize");
+}
+
+void requireGiven(const std::string& value, const std::string& name) {
+  if (value.empty()) throw InputError("command line", 0, name, "is required");
+}
+
+CLI::Option* addPrintConfigFlag(CLI::App* command, bool* flag) {
+  return command->add_flag("--print-config", *flag,
+                           "Print the effective settings (defaults and the files given) as YAML and exit");
 }
 
 }  // namespace ssf::cli

@@ -29,6 +29,14 @@ CLI::Validator FiniteNumber(double min, double max);
 /// "WxH" with kMinImageSide..kMaxImageSide pixels each.
 CLI::Validator ImageSize();
 
+/// An option CLI11 cannot mark required because `--print-config` runs without it:
+/// throws InputError("command line", 0, name, "is required") when `value` is empty.
+void requireGiven(const std::string& value, const std::string& name);
+
+/// Adds `--print-config` to a command: print the settings it would use (defaults and
+/// every file given, as YAML in the form the files take) and exit without working.
+CLI::Option* addPrintConfigFlag(CLI::App* command, bool* flag);
+
 /// Parses "WxH" as ImageSize() accepts it; false when it does not.
 bool parseImageSize(const std::string& text, int* width, int* height);
 

@@ -28,7 +28,7 @@
 #include "compare_console.h"
 #include "compare_source.h"
 #include "ssf/datasets/atomic_output.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/experiment/comparison_input.h"
 #include "ssf/experiment/run_plan.h"
 #include "ssf/experiment/run_key.h"

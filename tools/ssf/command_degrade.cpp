@@ -17,7 +17,7 @@
 #include "ssf/datasets/euroc.h"
 #include "ssf/degradations/degradation_config.h"
 #include "ssf/degradations/degraded_sequence.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf::cli {
 namespace {
@@ -29,6 +29,7 @@ struct DegradeOptions {
   std::string config_file;            ///< YAML config (config/degradations/README.md)
   std::optional<std::uint64_t> seed;  ///< overrides the config's seed
   bool color = false;                 ///< load and write colour images (default grayscale, as EuRoC)
+  bool print_config = false;          ///< print the effective degradation config and exit
 };
 
 DegradationConfig effectiveConfig(const DegradeOptions& options) {
@@ -49,6 +50,12 @@ void printSummary(const DegradedSequence& degraded) {
 }
 
 int runDegrade(const DegradeOptions& options) {
+  if (options.print_config) {
+    std::cout << toYaml(effectiveConfig(options));
+    return 0;
+  }
+  requireGiven(options.input, "input");
+  requireGiven(options.output, "--out");
   // Fail before the (long) work rather than after it.
   if (std::filesystem::exists(options.output)) {
     throw InputError(options.output, 0, "", "output already exists; choose a new folder or remove it");
@@ -86,8 +93,9 @@ int runDegrade(const DegradeOptions& options) {
 Command registerDegrade(CLI::App& app) {
   auto options = std::make_shared<DegradeOptions>();
   CLI::App* sub = app.add_subcommand("degrade", "Write a degraded copy of a dataset (EuRoC ASL) with per-frame labels");
-  sub->add_option("input", options->input, "Dataset folder (EuRoC ASL or KITTI raw)")->required();
-  sub->add_option("--out,-o", options->output, "Output folder (must not exist)")->required();
+  sub->add_option("input", options->input, "Dataset folder (EuRoC ASL or KITTI raw; required)");
+  sub->add_option("--out,-o", options->output, "Output folder (must not exist; required)");
+  addPrintConfigFlag(sub, &options->print_config);
   auto* preset = sub->add_option("--preset", options->preset, "Built-in preset: none, vision, all (default all)")
                      ->check(CLI::IsMember({"none", "vision", "all"}));
   sub->add_option("--config", options->config_file, "Degradation YAML (config/degradations/)")

@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "cli_values.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 #include "commands.h"
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/datasets/trajectory.h"
 #include "ssf/degradations/labels.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/evaluation/evaluate.h"
 #include "ssf/evaluation/evaluation_json.h"
 #include "ssf/report/evaluation_report.h"

@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 #include "commands.h"
 #include "ssf/datasets/trajectory.h"
 #include "ssf/degradations/labels.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/evaluation/mask_analysis.h"
 #include "ssf/evaluation/relative_pose_csv.h"
 #include "ssf/report/gnuplot.h"

@@ -25,8 +25,11 @@
 #include "ssf/datasets/euroc.h"
 #include "ssf/datasets/trajectory.h"
 #include "ssf/degradations/degradation_config.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
+#include "ssf/estimator/msckf_config.h"
+#include "ssf/estimator/optimizer/sliding_window_config.h"
 #include "ssf/experiment/run_pipeline.h"
+#include "ssf/frontends/tracker_config.h"
 
 namespace ssf::cli {
 namespace {
@@ -52,6 +55,7 @@ struct RunOptions {
   std::string measurements;             ///< per-frame learned measurements CSV; empty = not written
   std::string replay_measurements;      ///< hybrid-replay: recorded measurements CSV to feed
   std::string states;                   ///< per-frame state CSV (velocity, biases); empty = not written
+  bool print_config = false;            ///< print the effective settings and exit
 };
 
 /// The estimator's state after each frame, in the ground-truth CSV layout.
@@ -87,7 +91,36 @@ void requireWritableOutputs(const RunOptions& options) {
   }
 }
 
+/// The tunable settings the run would use; the sensor values come from the dataset's
+/// calibration and are not part of any of these files.
+int printRunConfig(const RunOptions& options) {
+  const std::string& estimator_config = options.estimator_config;
+  const std::optional<InitializationMode> start = parseInitializationMode(options.init);
+  const bool start_from_cli = start && (options.init_given || estimator_config.empty());
+  std::cout << "# ssf run --estimator " << options.estimator << ": effective settings\n"
+            << "# --- feature tracker (" << (options.frontend_config.empty() ? "built-in" : options.frontend_config)
+            << "; msckf, msckf-learned, optimizer-*)\n"
+            << toYaml(options.frontend_config.empty() ? FeatureTrackerOptions{}
+                                                     : loadFeatureTrackerOptions(options.frontend_config));
+  MsckfEstimatorOptions msckf;
+  if (!estimator_config.empty()) applyMsckfConfig(estimator_config, msckf);
+  if (start_from_cli) msckf.initialization = *start;
+  optimizer::SlidingWindowOptions window =
+      estimator_config.empty() ? optimizer::SlidingWindowOptions{} : optimizer::loadSlidingWindowOptions(estimator_config);
+  if (start_from_cli) window.initialization = *start;
+  std::cout << "# --- estimator (" << (estimator_config.empty() ? "built-in" : estimator_config)
+            << "): msckf for msckf*, sliding_window for hybrid-* and optimizer-*\n"
+            << msckfConfigYaml(msckf) << optimizer::toYaml(window);
+  if (const std::optional<DegradationConfig> degradation = degradationConfig(options)) {
+    std::cout << "# --- degradations\n" << toYaml(*degradation);
+  }
+  return 0;
+}
+
 int runRun(const RunOptions& options) {
+  if (options.print_config) return printRunConfig(options);
+  requireGiven(options.dataset, "dataset");
+  requireGiven(options.output, "--out");
   if (!std::filesystem::exists(options.dataset)) {
     throw InputError(options.dataset, 0, "", "dataset folder does not exist");
   }
@@ -175,8 +208,9 @@ Command registerRun(CLI::App& app) {
   sub->add_option("--estimator,-e", options->estimator, "Estimator: " + names)
       ->required()
       ->check(CLI::IsMember(estimatorNames()));
-  sub->add_option("dataset", options->dataset, "Dataset folder (EuRoC ASL or KITTI raw)")->required();
-  sub->add_option("--out,-o", options->output, "Trajectory file to write (TUM)")->required();
+  sub->add_option("dataset", options->dataset, "Dataset folder (EuRoC ASL or KITTI raw; required)");
+  sub->add_option("--out,-o", options->output, "Trajectory file to write (TUM; required)");
+  addPrintConfigFlag(sub, &options->print_config);
   auto* preset = sub->add_option("--degrade", options->degrade_preset, "Degrade on the fly with a preset: none, vision, all")
                      ->check(CLI::IsMember({"none", "vision", "all"}));
   sub->add_option("--degrade-config", options->degrade_config, "Degrade on the fly with this YAML (config/degradations/)")

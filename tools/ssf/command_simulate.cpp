@@ -25,7 +25,7 @@
 #include "progress.h"
 #include "ssf/datasets/atomic_output.h"
 #include "ssf/datasets/sensor_yaml.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/simulator/flow_ground_truth.h"
 #include "ssf/simulator/real_motion.h"
 #include "ssf/simulator/simulation.h"
@@ -41,6 +41,7 @@ namespace {
 struct SimulateOptions {
   std::string profile;     ///< car | mav | handheld
   std::string config;      ///< profile YAML; default <config dir>/simulator/<profile>.yaml
+  bool print_config = false;  ///< print the effective SimulationConfig and exit
   std::string out;         ///< output folder (must not exist)
   std::optional<std::uint64_t> seed;      ///< overrides the YAML's seed
   std::optional<double> duration_s;       ///< overrides the YAML's duration [s]
@@ -116,6 +117,8 @@ void writeFlowIfAsked(const SimulateOptions& o, const AnySimulation& simulation)
 }
 
 int runRealMotion(const SimulateOptions& o) {
+  if (o.print_config) throw InputError("command line", 0, "--print-config", "prints profile settings; not with --trajectory");
+  requireGiven(o.out, "--out");
   if (!o.profile.empty()) throw InputError("command line", 0, "--profile", "cannot be combined with --trajectory");
   if (o.duration_s) throw InputError("command line", 0, "--duration", "real motions use --max-frames instead");
   if (o.flow) throw InputError("command line", 0, "--flow", "is not available with --trajectory yet");
@@ -193,6 +196,12 @@ int runSimulate(const SimulateOptions& o) {
   if (o.duration_s) config.duration_s = *o.duration_s;  // range checked when parsed (cli_values.h)
   if (!o.resolution.empty()) parseResolution(o.resolution, &config.camera.width, &config.camera.height);
   if (o.color) config.camera.color = true;
+  if (o.print_config) {
+    std::cout << "# ssf simulate: effective settings (" << (std::filesystem::exists(config_path) ? config_path.string() : "built-in")
+              << " and the command line)\n" << simulator::toYaml(config);
+    return 0;
+  }
+  requireGiven(o.out, "--out");
   requireNewOutputFolder(o.out);
 
   std::cerr << "ssf simulate: profile " << o.profile << ", seed " << config.seed << ", " << config.duration_s
@@ -215,7 +224,8 @@ Command registerSimulate(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("simulate", "Render a simulated sequence (camera, IMU, ground truth) as EuRoC ASL");
   sub->add_option("--profile", options->profile, "Motion profile: car | mav | handheld")
       ->check(CLI::IsMember({"car", "mav", "handheld"}));
-  sub->add_option("--out", options->out, "Output folder (must not exist)")->required();
+  sub->add_option("--out", options->out, "Output folder (must not exist; required)");
+  addPrintConfigFlag(sub, &options->print_config);
   sub->add_option("--config", options->config, "Profile YAML (default: config/simulator/<profile>.yaml)");
   sub->add_option("--seed", options->seed, "Seed of the world, motion and noise")->check(WholeNumber());
   sub->add_option("--duration", options->duration_s, "Duration [s]")

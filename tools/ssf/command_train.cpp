@@ -17,7 +17,7 @@
 #include "cli_values.h"
 #include "commands.h"
 #include "progress.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/learned/network_config.h"
 #include "ssf/learned/training.h"
 #include "ssf/report/gnuplot.h"
@@ -34,6 +34,7 @@ struct TrainOptions {
   std::vector<std::string> data;          ///< training ASL folders
   std::vector<std::string> val;           ///< validation ASL folders
   std::string out;                        ///< model file
+  bool print_config = false;              ///< print the effective network + training config and exit
   std::string variant;                    ///< overrides network.fusion.variant
   std::optional<int> epochs;              ///< overrides training.epochs
   std::optional<std::uint64_t> seed;      ///< overrides training.seed
@@ -113,6 +114,12 @@ int runTrain(const TrainOptions& o) {
   if (o.max_frames) request.config.training.max_frames_per_sequence = *o.max_frames;
   if (o.max_pairs) request.config.training.max_train_pairs = *o.max_pairs;
   learned::validateLearnedConfig(request.config, "command line");
+  if (o.print_config) {
+    std::cout << "# ssf train: effective settings (" << config_path.string() << " and the command line)\n"
+              << learned::toYaml(request.config);
+    return 0;
+  }
+  requireGiven(o.out, "--out");
   for (const auto& d : o.data) request.train_data.emplace_back(d);
   for (const auto& v : o.val) request.val_data.emplace_back(v);
   if (!o.data_list.empty()) appendFolderList(o.data_list, "--data-list", request.train_data);
@@ -152,7 +159,8 @@ Command registerTrain(CLI::App& app) {
   sub->add_option("--val", options->val, "Held-out validation ASL folders");
   sub->add_option("--data-list", options->data_list, "File listing training folders, one per line");
   sub->add_option("--val-list", options->val_list, "File listing validation folders, one per line");
-  sub->add_option("--out", options->out, "Model file to write (best on validation)")->required();
+  sub->add_option("--out", options->out, "Model file to write (best on validation; required)");
+  addPrintConfigFlag(sub, &options->print_config);
   sub->add_option("--variant", options->variant, "Fusion: vo | direct | soft | hard (overrides the config)")
       ->check(CLI::IsMember({"vo", "direct", "soft", "hard"}));
   sub->add_option("--epochs", options->epochs, "Maximum epochs (overrides the config)");

@@ -1,7 +1,7 @@
 #include "inspect_decode.h"
 
 #include "ssf/datasets/image_view.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 #include "ssf/experiment/texture_check.h"
 
 namespace ssf::cli {

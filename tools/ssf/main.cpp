@@ -8,7 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace {
 

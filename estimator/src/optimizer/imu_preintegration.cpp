@@ -6,7 +6,7 @@
 #include <string>
 
 #include "ssf/estimator/imu_propagation.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::optimizer {
 

@@ -9,7 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "ssf/estimator/optimizer/pose_manifold.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::optimizer {
 

@@ -9,7 +9,7 @@
 #include "sliding_window_problem.h"
 #include "sliding_window_state.h"
 #include "ssf/estimator/imu_propagation.h"
-#include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/core/chi_square.h"
 #include "ssf/estimator/optimizer/learned_rotation_consistency.h"
 #include "ssf/estimator/optimizer/learned_translation_whiteness.h"
 #include "ssf/estimator/optimizer/robust_loss.h"

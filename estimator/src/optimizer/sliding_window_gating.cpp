@@ -9,7 +9,7 @@
 
 #include "sliding_window_problem.h"
 #include "sliding_window_tracks.h"
-#include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/core/chi_square.h"
 #include "ssf/estimator/optimizer/sliding_window_estimator.h"
 
 namespace ssf::optimizer {

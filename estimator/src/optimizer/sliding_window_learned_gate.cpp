@@ -5,12 +5,12 @@
 #include <cmath>
 
 #include "sliding_window_state.h"
-#include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/core/chi_square.h"
 #include "ssf/estimator/optimizer/learned_residual_weighting.h"
 #include "ssf/estimator/optimizer/learned_rotation_consistency.h"
 #include "ssf/estimator/optimizer/learned_translation_whiteness.h"
 #include "ssf/estimator/optimizer/sliding_window_estimator.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::optimizer {
 namespace {

@@ -2,8 +2,8 @@
 
 namespace ssf::optimizer {
 
-std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
-  auto fail = [](const char* key, const char* problem) { return std::optional<OptionProblem>(OptionProblem{key, problem}); };
+std::optional<config::FieldProblem> findOptionsProblem(const SlidingWindowOptions& o) {
+  auto fail = [](const char* key, const char* problem) { return std::optional<config::FieldProblem>(config::FieldProblem{key, problem}); };
   if (o.window_size < 2) return fail("window_size", "must be >= 2");
   if (!(o.max_imu_gap_s > 0.0)) return fail("max_imu_gap_s", "must be > 0");
   if (!(o.imu_gap_information_scale > 0.0 && o.imu_gap_information_scale <= 1.0)) {
@@ -89,9 +89,9 @@ std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& o) {
   return findZeroVelocityProblem(o.zero_velocity);
 }
 
-std::optional<OptionProblem> findZeroVelocityProblem(const ZeroVelocityOptions& z) {
+std::optional<config::FieldProblem> findZeroVelocityProblem(const ZeroVelocityOptions& z) {
   auto fail = [](const std::string& key, const std::string& problem) {
-    return std::optional<OptionProblem>(OptionProblem{"zero_velocity." + key, problem});
+    return std::optional<config::FieldProblem>(config::FieldProblem{"zero_velocity." + key, problem});
   };
   if (!(z.imu_noise_multiplier > 0.0)) return fail("imu_noise_multiplier", "must be > 0");
   if (!(z.chi2_confidence >= 0.5 && z.chi2_confidence < 1.0)) return fail("chi2_confidence", "must be in [0.5, 1)");
@@ -104,9 +104,9 @@ std::optional<OptionProblem> findZeroVelocityProblem(const ZeroVelocityOptions& 
   return std::nullopt;
 }
 
-std::optional<OptionProblem> findDynamicInitProblem(const DynamicInitOptions& d) {
+std::optional<config::FieldProblem> findDynamicInitProblem(const DynamicInitOptions& d) {
   auto fail = [](const std::string& key, const std::string& problem) {
-    return std::optional<OptionProblem>(OptionProblem{"dynamic_init." + key, problem});
+    return std::optional<config::FieldProblem>(config::FieldProblem{"dynamic_init." + key, problem});
   };
   if (!(d.window_s > 0.0)) return fail("window_s", "must be > 0");
   if (d.min_frames < 3) return fail("min_frames", "must be >= 3");

@@ -20,7 +20,7 @@
 #include "ssf/estimator/optimizer/pose_manifold.h"
 #include "ssf/estimator/optimizer/sliding_window_options.h"
 #include "ssf/estimator/relative_pose_measurement.h"
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 namespace ssf::optimizer {
 

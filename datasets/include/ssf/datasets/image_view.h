@@ -3,7 +3,7 @@
 // copying: the Image view shares the pixels and keeps them alive.
 #include <opencv2/core/mat.hpp>
 
-#include "ssf/estimator/image.h"
+#include "ssf/core/image.h"
 
 namespace ssf {
 

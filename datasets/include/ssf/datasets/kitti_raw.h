@@ -41,8 +41,8 @@
 
 #include "ssf/datasets/sequence.h"
 #include "ssf/estimator/calibration.h"
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

@@ -11,8 +11,8 @@
 
 #include "ssf/estimator/calibration.h"
 #include "ssf/estimator/imu.h"
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "ssf/datasets/sequence.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

@@ -20,9 +20,9 @@
 #include <string_view>
 #include <vector>
 
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/stamped_pose.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/stamped_pose.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 
@@ -32,12 +32,6 @@ enum class TrajectoryFormat { kTum, kKitti, kEurocCsv };
 /// rotation block) before it is an error; smaller deviations are normalized away.
 constexpr double kQuaternionNormTolerance = 1e-3;
 
-/// Exact decimal seconds ("12.5", "1403636579.763555527", "1.042283e-01") to ns,
-/// rounded half away from zero at the nanosecond; nullopt when the text is not a
-/// plain decimal number or does not fit in int64 nanoseconds.
-std::optional<TimestampNs> parseSecondsAsNs(std::string_view text);
-/// ns -> "s.fffffffff" (always 9 decimals, exact; "-" for negative times).
-std::string formatNsAsSeconds(TimestampNs t_ns);
 /// "tum" | "kitti" | "euroc" for the format.
 std::string toString(TrajectoryFormat format);
 

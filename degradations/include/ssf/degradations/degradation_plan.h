@@ -22,7 +22,7 @@
 
 #include "ssf/degradations/degradation_config.h"
 #include "ssf/degradations/labels.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

@@ -10,7 +10,7 @@
 
 #include "ssf/degradations/labels.h"
 #include "ssf/estimator/imu.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

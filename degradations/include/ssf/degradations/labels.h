@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

@@ -26,10 +26,10 @@
 
 #include <Eigen/Core>
 
-#include "ssf/estimator/feature_observation.h"
+#include "ssf/core/feature_frontend.h"
 #include "ssf/estimator/imu.h"
 #include "ssf/estimator/imu_state.h"
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 namespace ssf {
 

@@ -16,18 +16,13 @@
 #include <string>
 #include <vector>
 
-#include "ssf/estimator/image.h"
+#include "ssf/core/feature_frontend.h"
+#include "ssf/core/image.h"
 #include "ssf/estimator/imu.h"
 #include "ssf/estimator/imu_state.h"
-#include "ssf/estimator/stamped_pose.h"
+#include "ssf/core/stamped_pose.h"
 
 namespace ssf {
-
-struct FrameInput {
-  TimestampNs t_ns = 0;     ///< [ns] camera clock
-  std::size_t index = 0;    ///< index in the clean sequence (labels refer to it)
-  Image image;              ///< empty when the frame is missing
-};
 
 struct FailureEvent {
   TimestampNs t_ns = 0;     ///< when it was detected [ns]

@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

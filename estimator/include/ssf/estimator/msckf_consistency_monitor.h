@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "ssf/estimator/msckf_options.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "ssf/estimator/estimator.h"
-#include "ssf/estimator/feature_observation.h"
+#include "ssf/core/feature_frontend.h"
 #include "ssf/estimator/msckf_filter.h"
 #include "ssf/estimator/relative_pose_measurement.h"
 #include "ssf/estimator/dynamic_initializer.h"
@@ -29,10 +29,6 @@
 #include "ssf/estimator/static_initializer.h"
 
 namespace ssf {
-
-/// Turns a present frame into undistorted normalized observations with track ids.
-/// Called for every frame with an image, also before initialization, so tracks persist.
-using FeatureFrontend = std::function<FrameObservations(const FrameInput&)>;
 
 struct MsckfEstimatorOptions {
   MsckfOptions filter;              ///< the filter

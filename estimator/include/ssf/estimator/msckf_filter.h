@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "ssf/estimator/estimator.h"
-#include "ssf/estimator/feature_observation.h"
+#include "ssf/core/feature_frontend.h"
 #include "ssf/estimator/msckf_consistency_monitor.h"
 #include "ssf/estimator/msckf_options.h"
 #include "ssf/estimator/msckf_relative_pose_update.h"

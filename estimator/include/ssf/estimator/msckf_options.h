@@ -3,7 +3,7 @@
 // One struct, in-class defaults; YAML parsing and range checks live in one place
 // outside the filter.
 #include "ssf/estimator/imu.h"
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 #include "ssf/estimator/triangulation.h"
 #include "ssf/estimator/zero_velocity_detector.h"
 

@@ -21,7 +21,7 @@
 
 #include "ssf/estimator/msckf_state.h"
 #include "ssf/estimator/msckf_update.h"
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 namespace ssf {
 

@@ -18,8 +18,8 @@
 #include "ssf/estimator/imu_propagation.h"
 #include "ssf/estimator/imu_state.h"
 #include "ssf/estimator/msckf_options.h"
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

@@ -21,8 +21,8 @@
 #include <Eigen/Core>
 
 #include "ssf/estimator/estimator.h"
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

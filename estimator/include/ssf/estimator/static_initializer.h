@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "ssf/estimator/feature_observation.h"
+#include "ssf/core/feature_frontend.h"
 #include "ssf/estimator/imu.h"
 #include "ssf/estimator/imu_state.h"
 

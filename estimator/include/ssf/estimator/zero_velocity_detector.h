@@ -14,7 +14,7 @@
 
 #include <Eigen/Core>
 
-#include "ssf/estimator/feature_observation.h"
+#include "ssf/core/feature_frontend.h"
 #include "ssf/estimator/imu.h"
 #include "ssf/estimator/imu_state.h"
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "ssf/datasets/sequence.h"
-#include "ssf/estimator/stamped_pose.h"
+#include "ssf/core/stamped_pose.h"
 #include "ssf/experiment/experiment.h"
 
 namespace ssf::experiment {

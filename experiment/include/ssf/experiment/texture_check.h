@@ -2,7 +2,7 @@
 // Frames with no usable texture (all black, all white, one constant grey: a dead
 // or covered camera, a broken export). Estimators run over them without a word,
 // so the run pipeline counts them and the tools warn about them.
-#include "ssf/estimator/image.h"
+#include "ssf/core/image.h"
 
 namespace ssf::experiment {
 

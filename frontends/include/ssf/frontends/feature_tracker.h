@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

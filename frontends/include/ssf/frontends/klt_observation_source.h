@@ -12,7 +12,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ssf/estimator/estimator.h"
-#include "ssf/estimator/feature_observation.h"
+#include "ssf/core/feature_frontend.h"
 #include "ssf/frontends/feature_tracker.h"
 
 namespace ssf {

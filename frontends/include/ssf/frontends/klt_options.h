@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "ssf/core/field_problem.h"
+
 namespace ssf {
 
 enum class CornerDetector {
@@ -70,14 +72,9 @@ struct KltOptions {
   int clahe_tiles = 8;             ///< CLAHE tiles per image side [-], >= 1
 };
 
-/// A field out of range: its name in KltOptions (and in the YAML form) and what is wrong.
-struct OptionProblem {
-  std::string field;
-  std::string problem;
-};
-
-/// The first field out of range, or nullopt when every field is valid.
-std::optional<OptionProblem> findKltOptionsProblem(const KltOptions& options);
+/// The first field out of range (its name in KltOptions and in the YAML form, and what
+/// is wrong), or nullopt when every field is valid.
+std::optional<config::FieldProblem> findKltOptionsProblem(const KltOptions& options);
 
 /// Throws std::invalid_argument "KltOptions.<field> = <value>: expected ..." for the
 /// first field out of range.

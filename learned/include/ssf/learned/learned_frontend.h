@@ -22,7 +22,7 @@
 #include <string>
 
 #include "ssf/estimator/relative_pose_measurement.h"
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 #include "ssf/learned/network_config.h"
 
 namespace ssf::learned {

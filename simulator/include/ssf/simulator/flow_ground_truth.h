@@ -30,7 +30,7 @@
 
 #include "ssf/datasets/euroc.h"
 #include "ssf/estimator/camera.h"
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 #include "ssf/simulator/renderer.h"
 
 namespace ssf::simulator {

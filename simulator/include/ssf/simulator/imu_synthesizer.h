@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "ssf/estimator/imu.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 #include "ssf/simulator/kinematic_trajectory.h"
 
 namespace ssf::simulator {

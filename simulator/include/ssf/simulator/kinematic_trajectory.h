@@ -8,7 +8,7 @@
 // at startTime(); callers convert to int64 nanoseconds at the API edge.
 #include <Eigen/Core>
 
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 namespace ssf::simulator {
 

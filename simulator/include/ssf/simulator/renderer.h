@@ -17,7 +17,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ssf/estimator/camera.h"
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 #include "ssf/simulator/world.h"
 
 namespace ssf::simulator {

@@ -29,8 +29,8 @@
 
 #include "ssf/estimator/camera.h"
 #include "ssf/estimator/imu.h"
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/time.h"
 #include "ssf/simulator/renderer.h"
 
 namespace ssf::simulator {
@@ -134,6 +134,8 @@ SimulationConfig defaultSimulationConfig(MotionProfile profile);
 SimulationConfig loadSimulationConfig(const std::filesystem::path& path);
 /// Same, from text; `file_label` names the source in errors.
 SimulationConfig parseSimulationConfig(const std::string& text, const std::string& file_label);
+/// Every setting as YAML in the form parseSimulationConfig reads (`ssf simulate --print-config`).
+std::string toYaml(const SimulationConfig& config);
 
 /// Camera intrinsics from the options (square pixels, centred principal point).
 CameraIntrinsics cameraIntrinsics(const CameraOptions& camera);

@@ -9,7 +9,7 @@
 // rotation Gauss-Newton/Levenberg-Marquardt from a SLERP initialization).
 #include <vector>
 
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 #include "ssf/simulator/spline_trajectory.h"
 
 namespace ssf::simulator {

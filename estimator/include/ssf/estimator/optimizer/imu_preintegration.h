@@ -39,7 +39,7 @@
 #include <Eigen/Geometry>
 
 #include "ssf/estimator/imu.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 
 namespace ssf::optimizer {
 

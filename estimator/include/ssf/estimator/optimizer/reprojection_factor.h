@@ -17,7 +17,7 @@
 #include <ceres/sized_cost_function.h>
 
 #include "ssf/estimator/optimizer/pose_manifold.h"
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 namespace ssf::optimizer {
 

@@ -4,7 +4,7 @@
 //   Jl(xi) = [Jl(phi), Q(rho, phi); 0, Jl(phi)],   Jr(xi) = Jl(-xi),
 //   Log(Exp(xi) Exp(d)) ~= xi + Jr(xi)^-1 d.
 // The relative-pose residual linearizes its Log through Jr^-1.
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 namespace ssf::optimizer {
 

@@ -55,7 +55,7 @@
 #include <vector>
 
 #include "ssf/estimator/estimator.h"
-#include "ssf/estimator/msckf_estimator.h"  // FeatureFrontend
+#include "ssf/core/feature_frontend.h"
 #include "ssf/estimator/optimizer/sliding_window_options.h"
 #include "ssf/estimator/relative_pose_measurement.h"
 

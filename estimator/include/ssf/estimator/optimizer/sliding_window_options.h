@@ -7,9 +7,10 @@
 #include <optional>
 #include <string>
 
+#include "ssf/core/field_problem.h"
 #include "ssf/estimator/imu.h"
 #include "ssf/estimator/optimizer/imu_preintegration.h"
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 #include "ssf/estimator/dynamic_initializer.h"
 #include "ssf/estimator/initialization_mode.h"
 #include "ssf/estimator/static_initializer.h"
@@ -218,15 +219,11 @@ struct SlidingWindowOptions {
 };
 
 /// The first option out of range: its YAML key (dotted) and what is wrong; nullopt when valid.
-struct OptionProblem {
-  std::string key;
-  std::string problem;
-};
-std::optional<OptionProblem> findOptionsProblem(const SlidingWindowOptions& options);
+std::optional<config::FieldProblem> findOptionsProblem(const SlidingWindowOptions& options);
 /// The same for the zero-velocity options (key "zero_velocity.<name>").
-std::optional<OptionProblem> findZeroVelocityProblem(const ZeroVelocityOptions& options);
+std::optional<config::FieldProblem> findZeroVelocityProblem(const ZeroVelocityOptions& options);
 /// The same for the dynamic start's options (key "dynamic_init.<name>").
-std::optional<OptionProblem> findDynamicInitProblem(const DynamicInitOptions& options);
+std::optional<config::FieldProblem> findDynamicInitProblem(const DynamicInitOptions& options);
 
 std::string toString(SlidingWindowMode mode);
 std::string toString(RobustLossKind kind);

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf {
 

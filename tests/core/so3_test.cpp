@@ -1,6 +1,6 @@
 // SO(3): exp/log, Jacobians and interpolation against independent references
 // (Eigen::AngleAxisd, numeric differences, closed-form identities).
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 #include <cmath>
 #include <random>

@@ -1,4 +1,4 @@
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 #include <utility>
 

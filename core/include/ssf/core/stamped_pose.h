@@ -2,8 +2,8 @@
 // A trajectory as estimators produce it and evaluation consumes it.
 #include <vector>
 
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/time.h"
 
 namespace ssf {
 

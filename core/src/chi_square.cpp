@@ -1,4 +1,4 @@
-#include "ssf/estimator/msckf_chi_square.h"
+#include "ssf/core/chi_square.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // SE(3): exp/log against the 4x4 matrix exponential, composition and inverse against
 // homogeneous matrix products, the adjoint identity, re-orthonormalization, interpolation.
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 #include <cmath>
 #include <random>

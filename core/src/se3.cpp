@@ -1,4 +1,4 @@
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 #include <Eigen/SVD>
 

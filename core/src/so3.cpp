@@ -1,4 +1,4 @@
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 #include <cmath>
 
