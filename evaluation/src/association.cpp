@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <optional>
 
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf::evaluation {
 namespace {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "ssf/estimator/input_error.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/input_error.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::evaluation {
 

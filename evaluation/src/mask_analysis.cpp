@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "ssf/datasets/atomic_output.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::evaluation {
 namespace {

@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "ssf/estimator/so3.h"
+#include "ssf/core/so3.h"
 #include "ssf/evaluation/statistics.h"
 
 namespace ssf::evaluation {

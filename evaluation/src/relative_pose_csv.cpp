@@ -7,8 +7,8 @@
 #include <string_view>
 
 #include "ssf/datasets/csv_reader.h"
-#include "ssf/estimator/input_error.h"
-#include "ssf/estimator/so3.h"
+#include "ssf/core/input_error.h"
+#include "ssf/core/so3.h"
 
 namespace ssf::evaluation {
 namespace {

@@ -13,7 +13,7 @@
 #include <utility>
 
 #include "ssf/datasets/atomic_output.h"
-#include "ssf/estimator/input_error.h"
+#include "ssf/core/input_error.h"
 
 namespace ssf::report {
 namespace {

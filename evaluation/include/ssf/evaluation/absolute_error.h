@@ -5,7 +5,7 @@
 // evo forms E = T_gt^-1 T_est; |t(E)| = |R_gt^T (p_est - p_gt)| is the same number.
 #include <vector>
 
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 namespace ssf::evaluation {
 

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "ssf/datasets/trajectory.h"
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/time.h"
 
 namespace ssf::evaluation {
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "ssf/degradations/labels.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/time.h"
 #include "ssf/evaluation/statistics.h"
 
 namespace ssf::evaluation {

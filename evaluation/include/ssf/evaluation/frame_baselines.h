@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "ssf/estimator/imu.h"
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/time.h"
 #include "ssf/evaluation/frame_relative_error.h"
 
 namespace ssf::evaluation {

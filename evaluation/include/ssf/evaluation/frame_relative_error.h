@@ -32,8 +32,8 @@
 #include <Eigen/Geometry>
 
 #include "ssf/datasets/trajectory.h"
-#include "ssf/estimator/se3.h"
-#include "ssf/estimator/time.h"
+#include "ssf/core/se3.h"
+#include "ssf/core/time.h"
 #include "ssf/evaluation/association.h"
 #include "ssf/evaluation/statistics.h"
 

@@ -13,7 +13,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 
 namespace ssf::evaluation {
 

@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-#include "ssf/estimator/se3.h"
+#include "ssf/core/se3.h"
 #include "ssf/evaluation/absolute_error.h"
 
 namespace ssf::evaluation {
