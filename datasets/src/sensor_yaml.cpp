@@ -17,8 +17,6 @@ namespace {
 
 constexpr double kRotationTolerance = 1e-6;  // max |R^T R - I| entry accepted before re-orthonormalizing
 
-std::string formatNumber(double value) { return config::formatReal(value); }
-
 /// Looks keys up in one parsed file and turns every problem into an InputError
 /// naming the file, the 1-based line of the offending node and the key.
 class YamlFields {
@@ -100,7 +98,7 @@ class YamlFields {
     const double orthogonality_error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
     if (orthogonality_error > kRotationTolerance || R.determinant() <= 0) {
       fail(data_node, key + ".data", "rotation block is not a rotation (|R^T R - I| = " +
-                                         formatNumber(orthogonality_error) + ", det = " + formatNumber(R.determinant()) + ")");
+                                         config::formatReal(orthogonality_error) + ", det = " + config::formatReal(R.determinant()) + ")");
     }
     return SE3::fromMatrix(T);
   }
@@ -139,7 +137,7 @@ void appendTransform(std::ostringstream& out, const SE3& T) {
   out << "T_BS:\n  cols: 4\n  rows: 4\n  data: [";
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) {
-      out << formatNumber(M(r, c));
+      out << config::formatReal(M(r, c));
       if (r != 3 || c != 3) out << (c == 3 ? ",\n         " : ", ");
     }
   }
@@ -152,7 +150,7 @@ std::string formatList(const Container& values) {
   bool first = true;
   for (const auto value : values) {
     if (!first) text += ", ";
-    text += formatNumber(static_cast<double>(value));
+    text += config::formatReal(static_cast<double>(value));
     first = false;
   }
   return text + "]";
@@ -269,13 +267,13 @@ std::string cameraSensorYamlText(const CameraCalibration& calibration) {
       << "# Sensor extrinsics wrt. the body-frame: p_B = T_BS * p_S.\n";
   appendTransform(out, calibration.T_B_C);
   out << "\n# Camera specific definitions.\n"
-      << "rate_hz: " << formatNumber(calibration.rate_hz) << "\n"
+      << "rate_hz: " << config::formatReal(calibration.rate_hz) << "\n"
       << "resolution: [" << k.width << ", " << k.height << "]\n"
       << "camera_model: pinhole\n"
       << "intrinsics: " << formatList(std::vector<double>{k.fx, k.fy, k.cx, k.cy}) << "  # fu, fv, cu, cv\n"
       << "distortion_model: " << eurocDistortionName(k.distortion) << "\n"
       << "distortion_coefficients: " << formatList(k.coeffs) << "\n"
-      << "timeshift_cam_imu: " << formatNumber(nsToSeconds(calibration.time_offset_ns))
+      << "timeshift_cam_imu: " << config::formatReal(nsToSeconds(calibration.time_offset_ns))
       << "  # [s], t_imu = t_cam + timeshift_cam_imu\n";
   return out.str();
 }
@@ -289,12 +287,12 @@ std::string imuSensorYamlText(const ImuCalibration& calibration) {
       << "comment: " << calibration.name << "\n\n"
       << "# Sensor extrinsics wrt. the body-frame: p_B = T_BS * p_S.\n";
   appendTransform(out, calibration.T_B_I);
-  out << "rate_hz: " << formatNumber(noise.rate_hz) << "\n\n"
+  out << "rate_hz: " << config::formatReal(noise.rate_hz) << "\n\n"
       << "# Inertial sensor noise model parameters (continuous time).\n"
-      << "gyroscope_noise_density: " << formatNumber(noise.gyro_noise_density) << "  # [rad/s/sqrt(Hz)]\n"
-      << "gyroscope_random_walk: " << formatNumber(noise.gyro_random_walk) << "  # [rad/s^2/sqrt(Hz)]\n"
-      << "accelerometer_noise_density: " << formatNumber(noise.accel_noise_density) << "  # [m/s^2/sqrt(Hz)]\n"
-      << "accelerometer_random_walk: " << formatNumber(noise.accel_random_walk) << "  # [m/s^3/sqrt(Hz)]\n";
+      << "gyroscope_noise_density: " << config::formatReal(noise.gyro_noise_density) << "  # [rad/s/sqrt(Hz)]\n"
+      << "gyroscope_random_walk: " << config::formatReal(noise.gyro_random_walk) << "  # [rad/s^2/sqrt(Hz)]\n"
+      << "accelerometer_noise_density: " << config::formatReal(noise.accel_noise_density) << "  # [m/s^2/sqrt(Hz)]\n"
+      << "accelerometer_random_walk: " << config::formatReal(noise.accel_random_walk) << "  # [m/s^3/sqrt(Hz)]\n";
   return out.str();
 }
 

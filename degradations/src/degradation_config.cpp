@@ -1,10 +1,9 @@
 #include "ssf/degradations/degradation_config.h"
 
-#include <charconv>
-#include <array>
 #include <sstream>
 
 #include "config_fields.h"
+#include "ssf/core/config_reader.h"
 #include "ssf/core/input_error.h"
 
 namespace ssf {
@@ -118,9 +117,7 @@ std::string toYaml(const DegradationConfig& config) {
   DegradationConfig copy = config;
   auto number = [](const detail::ConfigField& field) {
     if (field.integer) return std::to_string(*field.integer);
-    std::array<char, 64> buffer{};
-    const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), *field.real);
-    std::string text(buffer.data(), result.ptr);
+    std::string text = config::formatReal(*field.real);
     // Keep floats recognisable as floats for a reader.
     if (text.find_first_of(".e") == std::string::npos) text += ".0";
     return text;
